@@ -119,6 +119,14 @@ pub trait Field: Send + Sync {
 pub trait Kernel: Send + Sync {
     /// Value at the point `p = [x, y, z, t]` (a kernel of lower dimension ignores the rest).
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R;
+
+    /// Evaluates a block at `level` ([`run_kernel_at`] calls this). The default drives
+    /// [`Kernel::eval_lanes`] over the block ([`run_lanes_at`]); a kernel that is a family
+    /// of configurations overrides it to pick its specialised kernel once per block
+    /// ([`KernelVisitor`]).
+    fn eval_block_at(&self, level: Level, p: Points<'_>, out: &mut [f32]) {
+        run_lanes_at(level, self, p, out);
+    }
 }
 
 /// Evaluates `k` over a block, 8 or 16 lanes at a time, at the preferred instruction-set level
@@ -129,8 +137,15 @@ pub fn run_kernel<K: Kernel + ?Sized>(k: &K, p: Points<'_>, out: &mut [f32]) {
 }
 
 /// [`run_kernel`] at a chosen level (a level the CPU lacks falls back to the best one below
-/// it that the CPU has).
+/// it that the CPU has), through [`Kernel::eval_block_at`].
 pub fn run_kernel_at<K: Kernel + ?Sized>(level: Level, k: &K, p: Points<'_>, out: &mut [f32]) {
+    k.eval_block_at(level, p, out);
+}
+
+/// The lane driver: [`Kernel::eval_lanes`] over the block at `level`, 8 or 16 lanes at a
+/// time inside a `#[target_feature]` function (the kernel is inlined into it, so it is
+/// compiled for that level).
+pub fn run_lanes_at<K: Kernel + ?Sized>(level: Level, k: &K, p: Points<'_>, out: &mut [f32]) {
     #[cfg(target_arch = "x86_64")]
     {
         let best = crate::dispatch::detected();
@@ -186,6 +201,48 @@ fn run_lanes<L: Real, K: Kernel + ?Sized>(k: &K, p: Points<'_>, out: &mut [f32])
         for (l, o) in out[i..].iter_mut().enumerate() {
             *o = v.lane(l);
         }
+    }
+}
+
+/// A callback generic over the kernel type, for a field that is a family of specialised
+/// kernels: such a field matches its configuration (metric, output, dimension…) once per
+/// block and hands the one [`Kernel`] it selected to the visitor, so the lane loop holds
+/// no per-vector branch on the configuration and every specialisation is a separate,
+/// small function — each is inlined into the target-feature loop of [`run_kernel_at`]
+/// (a single kernel holding every configuration would be too large for the compiler to
+/// inline, and would then run as baseline code at every level).
+pub trait KernelVisitor {
+    /// What the visit returns.
+    type Output;
+    /// Runs on the selected kernel.
+    fn visit<K: Kernel>(self, k: &K) -> Self::Output;
+}
+
+/// [`KernelVisitor`] that evaluates a block at a level ([`run_lanes_at`]).
+pub struct BlockAt<'a, 'b> {
+    /// The instruction-set level.
+    pub level: Level,
+    /// The points.
+    pub points: Points<'a>,
+    /// The output, one value per point.
+    pub out: &'b mut [f32],
+}
+
+impl KernelVisitor for BlockAt<'_, '_> {
+    type Output = ();
+    fn visit<K: Kernel>(self, k: &K) {
+        run_lanes_at(self.level, k, self.points, self.out);
+    }
+}
+
+/// [`KernelVisitor`] that evaluates [`Kernel::eval_lanes`] at one lane value.
+pub struct LanesAt<R>(pub [R; 4]);
+
+impl<R: Real> KernelVisitor for LanesAt<R> {
+    type Output = R;
+    #[inline(always)]
+    fn visit<K: Kernel>(self, k: &K) -> R {
+        k.eval_lanes(self.0)
     }
 }
 

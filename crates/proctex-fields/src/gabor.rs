@@ -442,7 +442,7 @@ impl Gabor {
 }
 
 impl Kernel for Gabor {
-    #[inline]
+    #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         if self.dims == 2 {
             self.eval_d([p[0], p[1]])

@@ -64,5 +64,8 @@ pub mod sparse_convolution;
 pub mod warp;
 pub mod worley;
 
-pub use field::{run_kernel, run_kernel_at, Field, Kernel, PointBuf, Points};
+pub use field::{
+    run_kernel, run_kernel_at, run_lanes_at, BlockAt, Field, Kernel, KernelVisitor, LanesAt,
+    PointBuf, Points,
+};
 pub use gradient::GradientKernel;

@@ -59,7 +59,7 @@ pub struct Filtered<P> {
 }
 
 impl<P: FilteredPattern> Kernel for Filtered<P> {
-    #[inline]
+    #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         self.pattern.eval_filtered(p, R::splat(self.width))
     }
@@ -195,7 +195,7 @@ pub struct FilteredChecker {
 }
 
 impl FilteredPattern for FilteredChecker {
-    #[inline]
+    #[inline(always)]
     fn eval_filtered<R: Real>(&self, p: [R; 4], width: R) -> R {
         let f = R::splat(self.frequency);
         let h = width.abs() * f * R::splat(0.5);
@@ -235,7 +235,7 @@ fn normalised(d: [f32; 3]) -> [f32; 3] {
 }
 
 impl FilteredPattern for FilteredStripes {
-    #[inline]
+    #[inline(always)]
     fn eval_filtered<R: Real>(&self, p: [R; 4], width: R) -> R {
         let d = normalised(self.dir);
         let f = R::splat(self.frequency);
@@ -309,7 +309,7 @@ impl Star {
 }
 
 impl FilteredPattern for Star {
-    #[inline]
+    #[inline(always)]
     fn eval_filtered<R: Real>(&self, p: [R; 4], width: R) -> R {
         supersample(p, width.abs(), self.samples, 2, |q| self.point(q))
     }
@@ -347,7 +347,7 @@ impl Dots {
 }
 
 impl FilteredPattern for Dots {
-    #[inline]
+    #[inline(always)]
     fn eval_filtered<R: Real>(&self, p: [R; 4], width: R) -> R {
         supersample(p, width.abs(), self.samples, 2, |q| self.point(q))
     }
@@ -406,7 +406,7 @@ impl Bricks {
 }
 
 impl FilteredPattern for Bricks {
-    #[inline]
+    #[inline(always)]
     fn eval_filtered<R: Real>(&self, p: [R; 4], width: R) -> R {
         if self.offset == 0.0 {
             let (mx, my) = self.fractions();
@@ -445,7 +445,7 @@ pub struct LinearGradient {
 }
 
 impl FilteredPattern for LinearGradient {
-    #[inline]
+    #[inline(always)]
     fn eval_filtered<R: Real>(&self, p: [R; 4], width: R) -> R {
         let d = normalised(self.dir);
         let inv = R::splat(1.0 / self.length.abs().max(f32::MIN_POSITIVE));
@@ -470,7 +470,7 @@ pub struct RadialGradient {
 }
 
 impl FilteredPattern for RadialGradient {
-    #[inline]
+    #[inline(always)]
     fn eval_filtered<R: Real>(&self, p: [R; 4], width: R) -> R {
         let inv = R::splat(1.0 / self.radius.abs().max(f32::MIN_POSITIVE));
         let f = |q: [R; 3]| {
@@ -495,7 +495,7 @@ pub struct SphericalGradient {
 }
 
 impl FilteredPattern for SphericalGradient {
-    #[inline]
+    #[inline(always)]
     fn eval_filtered<R: Real>(&self, p: [R; 4], width: R) -> R {
         let inv = R::splat(1.0 / self.radius.abs().max(f32::MIN_POSITIVE));
         let f = |q: [R; 3]| {

@@ -466,7 +466,7 @@ impl SparseConvolution {
 }
 
 impl Kernel for SparseConvolution {
-    #[inline]
+    #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         let s = R::splat(self.frequency);
         if self.dims == 2 {

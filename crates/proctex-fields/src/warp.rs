@@ -137,7 +137,7 @@ fn displaced<R: Real, W: Kernel>(
 }
 
 impl<S: Kernel, W: Kernel> Kernel for Warp<S, W> {
-    #[inline]
+    #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         let q = displaced(&self.displacement, self.dims, p, p, R::splat(self.strength));
         self.source.eval_lanes(q)
@@ -197,7 +197,7 @@ impl<S: Kernel, W: Kernel> FractalWarp<S, W> {
 }
 
 impl<S: Kernel, W: Kernel> Kernel for FractalWarp<S, W> {
-    #[inline]
+    #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         let mut q = p;
         let mut freq = 1.0f32;

@@ -128,7 +128,7 @@
 //! node = "noise"
 //! ```
 
-use crate::field::Kernel;
+use crate::field::{BlockAt, Kernel, KernelVisitor, LanesAt, Points};
 use crate::hash::{lattice, mix32, AXIS_PRIMES};
 use crate::lane::{Mask, Real, Uint};
 use crate::sparse_convolution::{
@@ -181,7 +181,7 @@ pub enum FeaturePoints {
 // ---------------------------------------------------------------------------------------
 // Metrics as zero-cost types, so each metric gets its own monomorphised loop.
 
-trait MetricOp: Copy {
+trait MetricOp: Copy + Send + Sync {
     /// True when `cmp` is built from correctly rounded operations that are monotone in every
     /// `|dᵢ|` (so a lower bound of each `|dᵢ|` gives a lower bound of `cmp`): all but
     /// Minkowski, whose `powf` carries no such guarantee.
@@ -782,43 +782,109 @@ impl Worley {
         self.finish(m, f1, f2, h1, scale)
     }
 
-    #[inline(always)]
-    fn with_op<R: Real, const D: usize, M: MetricOp>(&self, m: M, p: [R; D]) -> R {
-        let track = self.output != WorleyOutput::F1;
-        let adapt = M::MONOTONE && self.search == 0;
-        match (self.points, track, self.search_radius(), adapt) {
-            (FeaturePoints::Cubic, false, 1, _) => self.cubic::<R, D, M, false, 1, false>(m, p),
-            (FeaturePoints::Cubic, true, 1, _) => self.cubic::<R, D, M, true, 1, false>(m, p),
-            (FeaturePoints::Cubic, false, _, true) => self.cubic::<R, D, M, false, 2, true>(m, p),
-            (FeaturePoints::Cubic, true, _, true) => self.cubic::<R, D, M, true, 2, true>(m, p),
-            (FeaturePoints::Cubic, false, _, _) => self.cubic::<R, D, M, false, 2, false>(m, p),
-            (FeaturePoints::Cubic, true, _, _) => self.cubic::<R, D, M, true, 2, false>(m, p),
-            (FeaturePoints::Tetrahedral, ..) => self.tetra(m, p),
-            (FeaturePoints::Poisson { .. }, ..) => self.poisson(m, p),
+    /// Calls `v` with the kernel specialised for this configuration: dimension, metric,
+    /// point process and, for cubic cells, output tracking, search radius and adaptivity
+    /// (see [`KernelVisitor`]).
+    fn specialised<V: KernelVisitor>(&self, v: V) -> V::Output {
+        if self.dims == 2 {
+            self.by_metric::<V, 2>(v)
+        } else {
+            self.by_metric::<V, 3>(v)
         }
     }
 
-    #[inline(always)]
-    fn eval_d<R: Real, const D: usize>(&self, p: [R; D]) -> R {
+    fn by_metric<V: KernelVisitor, const D: usize>(&self, v: V) -> V::Output {
         match self.metric {
-            Metric::Euclidean => self.with_op(Euclid, p),
-            Metric::SquaredEuclidean => self.with_op(SqEuclid, p),
-            Metric::Manhattan => self.with_op(Manhattan, p),
-            Metric::Chebyshev => self.with_op(Chebyshev, p),
-            Metric::Minkowski(e) => self.with_op(Minkowski { p: e, inv: 1.0 / e }, p),
+            Metric::Euclidean => self.by_points::<V, D, _>(Euclid, v),
+            Metric::SquaredEuclidean => self.by_points::<V, D, _>(SqEuclid, v),
+            Metric::Manhattan => self.by_points::<V, D, _>(Manhattan, v),
+            Metric::Chebyshev => self.by_points::<V, D, _>(Chebyshev, v),
+            Metric::Minkowski(e) => self.by_points::<V, D, _>(Minkowski { p: e, inv: 1.0 / e }, v),
         }
+    }
+
+    fn by_points<V: KernelVisitor, const D: usize, M: MetricOp>(&self, m: M, v: V) -> V::Output {
+        let track = self.output != WorleyOutput::F1;
+        let adapt = M::MONOTONE && self.search == 0;
+        match (self.points, track, self.search_radius(), adapt) {
+            (FeaturePoints::Cubic, false, 1, _) => {
+                v.visit(&Cubic::<M, D, false, 1, false>(self, m))
+            }
+            (FeaturePoints::Cubic, true, 1, _) => v.visit(&Cubic::<M, D, true, 1, false>(self, m)),
+            (FeaturePoints::Cubic, false, _, true) => {
+                v.visit(&Cubic::<M, D, false, 2, true>(self, m))
+            }
+            (FeaturePoints::Cubic, true, _, true) => {
+                v.visit(&Cubic::<M, D, true, 2, true>(self, m))
+            }
+            (FeaturePoints::Cubic, false, _, _) => {
+                v.visit(&Cubic::<M, D, false, 2, false>(self, m))
+            }
+            (FeaturePoints::Cubic, true, _, _) => v.visit(&Cubic::<M, D, true, 2, false>(self, m)),
+            (FeaturePoints::Tetrahedral, ..) => v.visit(&Tetra::<M, D>(self, m)),
+            (FeaturePoints::Poisson { .. }, ..) => v.visit(&Poisson::<M, D>(self, m)),
+        }
+    }
+
+    /// The first `D` coordinates of `p`, scaled by the frequency.
+    #[inline(always)]
+    fn scaled<R: Real, const D: usize>(&self, p: [R; 4]) -> [R; D] {
+        let s = R::splat(self.frequency);
+        let mut q = [R::zero(); D];
+        for a in 0..D {
+            q[a] = p[a] * s;
+        }
+        q
+    }
+}
+
+/// The cubic-cell kernel of one configuration ([`Worley::cubic`]).
+struct Cubic<'a, M, const D: usize, const TRACK: bool, const RAD: i32, const ADAPT: bool>(
+    &'a Worley,
+    M,
+);
+
+impl<M: MetricOp, const D: usize, const TRACK: bool, const RAD: i32, const ADAPT: bool> Kernel
+    for Cubic<'_, M, D, TRACK, RAD, ADAPT>
+{
+    #[inline(always)]
+    fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
+        self.0
+            .cubic::<R, D, M, TRACK, RAD, ADAPT>(self.1, self.0.scaled(p))
+    }
+}
+
+/// The tetrahedral-cell kernel of one metric and dimension ([`Worley::tetra`]).
+struct Tetra<'a, M, const D: usize>(&'a Worley, M);
+
+impl<M: MetricOp, const D: usize> Kernel for Tetra<'_, M, D> {
+    #[inline(always)]
+    fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
+        self.0.tetra::<R, D, M>(self.1, self.0.scaled(p))
+    }
+}
+
+/// The Poisson-cell kernel of one metric and dimension ([`Worley::poisson`]).
+struct Poisson<'a, M, const D: usize>(&'a Worley, M);
+
+impl<M: MetricOp, const D: usize> Kernel for Poisson<'_, M, D> {
+    #[inline(always)]
+    fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
+        self.0.poisson::<R, D, M>(self.1, self.0.scaled(p))
     }
 }
 
 impl Kernel for Worley {
-    #[inline]
+    #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
-        let s = R::splat(self.frequency);
-        if self.dims == 2 {
-            self.eval_d([p[0] * s, p[1] * s])
-        } else {
-            self.eval_d([p[0] * s, p[1] * s, p[2] * s])
-        }
+        self.specialised(LanesAt(p))
+    }
+    fn eval_block_at(&self, level: crate::dispatch::Level, p: Points<'_>, out: &mut [f32]) {
+        self.specialised(BlockAt {
+            level,
+            points: p,
+            out,
+        });
     }
 }
 
