@@ -36,6 +36,30 @@ pub fn lattice<U: Uint, const D: usize>(seed: u32, coords: [U; D]) -> U {
     mix32(h)
 }
 
+/// Multiplier of [`multiplicative`] (FastNoise Lite's hash constant, an odd number with
+/// well-spread bits).
+pub const MULT_HASH: u32 = 0x27d4_eb2d;
+
+/// A cheap lattice hash whose **high bits** are well mixed: the key
+/// `k = seed ⊕ c₀·p₀ ⊕ c₁·p₁ ⊕ …` (the [`AXIS_PRIMES`] `pₐ`, as in [`lattice`]) is folded
+/// once, `k ⊕ (k >> 16)`, and multiplied by `K =` [`MULT_HASH`] mod 2³² — multiplicative
+/// hashing (Knuth, *The Art of Computer Programming* vol. 3, §6.4: the top bits of an odd
+/// multiple depend on every bit of the key), close to the hash FastNoise Lite uses for its
+/// gradient noises. One multiply per corner against the three of [`lattice`] once the
+/// per-axis products are shared between corners. Without the fold the top 4 bits over a
+/// 256² block of cells fail a χ² uniformity test for some seeds (χ² ≈ 44 on 15 degrees of
+/// freedom for seed 12345); with it they pass for every seed tried. The low bits are weak
+/// (bit 0 is a xor of key bits), so callers take the top bits (`>> (32 − k)`).
+#[inline(always)]
+#[must_use]
+pub fn multiplicative<U: Uint, const D: usize>(seed: u32, coords: [U; D]) -> U {
+    let mut h = U::splat(seed);
+    for (a, c) in coords.into_iter().enumerate() {
+        h = h ^ c.wmul(U::splat(AXIS_PRIMES[a]));
+    }
+    (h ^ (h >> 16)).wmul(U::splat(MULT_HASH))
+}
+
 /// 64-bit `splitmix64` step (Steele, Lea and Flood 2014), used to derive seeds.
 #[must_use]
 pub fn splitmix64(mut z: u64) -> u64 {
@@ -96,6 +120,39 @@ mod tests {
         let h = lattice::<U32x8, 2>(99, [xs, ys]);
         for i in 0..WIDTH {
             assert_eq!(h.0[i], lattice::<u32, 2>(99, [xs.0[i], 17]));
+        }
+    }
+
+    /// Chi-square statistic of `counts` against a uniform expectation.
+    fn chi2(counts: &[u32]) -> f64 {
+        let n: u32 = counts.iter().sum();
+        let e = f64::from(n) / counts.len() as f64;
+        counts.iter().map(|&c| (f64::from(c) - e).powi(2) / e).sum()
+    }
+
+    #[test]
+    fn multiplicative_top_bits_are_uniform_and_independent_between_neighbours() {
+        // The 4 top bits are the hashed Perlin gradient index. Over a 256² block of cells
+        // they are uniform (χ² with 15 degrees of freedom: mean 15, sd √30 ≈ 5.5), and the
+        // pair of indices of a cell and of its +x, +y or diagonal neighbour is uniform over
+        // the 256 pairs (χ², 255 dof, sd ≈ 22.6): bounds at about 6 sd.
+        for seed in [0, 1, 7, 99, 12345, 0x8000_0005] {
+            let top = |x: i32, y: i32| multiplicative::<u32, 2>(seed, [x as u32, y as u32]) >> 28;
+            let mut single = [0u32; 16];
+            let mut pairs = [[0u32; 256]; 3];
+            for y in -128..128 {
+                for x in -128..128 {
+                    let h = top(x, y);
+                    single[h as usize] += 1;
+                    for (k, (dx, dy)) in [(1, 0), (0, 1), (1, 1)].into_iter().enumerate() {
+                        pairs[k][(h * 16 + top(x + dx, y + dy)) as usize] += 1;
+                    }
+                }
+            }
+            assert!(chi2(&single) < 50.0, "seed {seed}: {}", chi2(&single));
+            for (k, p) in pairs.iter().enumerate() {
+                assert!(chi2(p) < 390.0, "seed {seed}, pairs {k}: {}", chi2(p));
+            }
         }
     }
 

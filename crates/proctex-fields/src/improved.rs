@@ -78,9 +78,9 @@
 //! ```
 
 use crate::fade::Fade;
-use crate::field::Kernel;
+use crate::field::{BlockAt, Kernel, KernelVisitor, Points};
 use crate::gradient::GradientKernel;
-use crate::hash::{lattice, SplitMix};
+use crate::hash::{multiplicative, SplitMix};
 use crate::lane::{Real, Uint};
 use crate::tiling::Period;
 use crate::white::shuffled;
@@ -110,11 +110,12 @@ pub enum PermutationSource {
     Reference,
     /// A permutation shuffled from the seed.
     Seeded,
-    /// No permutation: each corner's gradient index is the top 4 bits of the lattice hash
-    /// [`crate::hash::lattice`] of its cell coordinates under the seed (the FastNoise-style
-    /// integer hash), and in 2D and 3D the gradient is chosen by bit operations instead of a
-    /// table. Same gradient set, fade and blend; no lookup at all on the 2D/3D value path,
-    /// and no inherent period (2³² cells).
+    /// No permutation: each corner's gradient index is the top 4 bits (4D: 5) of the
+    /// multiplicative hash [`crate::hash::multiplicative`] of its cell coordinates under the
+    /// seed (the FastNoise-style integer hash: one multiply per corner), and in 2D and 3D
+    /// the gradient is chosen by bit operations instead of a table. Same gradient set, fade
+    /// and blend; no lookup at all on the 2D/3D value path, and no inherent period (2³²
+    /// cells).
     Hashed,
 }
 
@@ -356,7 +357,7 @@ impl ImprovedPerlin {
                     c[a] = cell[a][corner >> a & 1];
                 }
                 // Top bits of the hash: 16 gradients (1D–3D) or 32 (4D).
-                h = lattice(self.seed, c) >> if D == 4 { 27 } else { 28 };
+                h = multiplicative(self.seed, c) >> if D == 4 { 27 } else { 28 };
             }
             let mut o = [R::zero(); D];
             for a in 0..D {
@@ -442,6 +443,40 @@ impl Kernel for ImprovedPerlin {
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         self.eval_any::<R, false>(p).0
+    }
+    /// One specialised kernel per dimension and hash form, picked once per block (the
+    /// combined kernel is too large to keep its lanes in registers).
+    fn eval_block_at(&self, level: crate::dispatch::Level, p: Points<'_>, out: &mut [f32]) {
+        let v = BlockAt {
+            level,
+            points: p,
+            out,
+        };
+        match (self.source == PermutationSource::Hashed, self.dims) {
+            (true, 1) => v.visit(&Spec::<1, true>(self)),
+            (true, 2) => v.visit(&Spec::<2, true>(self)),
+            (true, 3) => v.visit(&Spec::<3, true>(self)),
+            (true, _) => v.visit(&Spec::<4, true>(self)),
+            (false, 1) => v.visit(&Spec::<1, false>(self)),
+            (false, 2) => v.visit(&Spec::<2, false>(self)),
+            (false, 3) => v.visit(&Spec::<3, false>(self)),
+            (false, _) => v.visit(&Spec::<4, false>(self)),
+        }
+    }
+}
+
+/// The value kernel of one dimension and hash form ([`ImprovedPerlin::eval_core`]).
+struct Spec<'a, const D: usize, const HASHED: bool>(&'a ImprovedPerlin);
+
+impl<const D: usize, const HASHED: bool> Kernel for Spec<'_, D, HASHED> {
+    #[inline(always)]
+    fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
+        let s = R::splat(self.0.frequency);
+        let mut q = [R::zero(); D];
+        for a in 0..D {
+            q[a] = p[a] * s;
+        }
+        self.0.eval_core::<R, D, false, HASHED>(q).0
     }
 }
 

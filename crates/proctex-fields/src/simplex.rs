@@ -94,7 +94,7 @@
 //! node = "noise"
 //! ```
 
-use crate::field::Kernel;
+use crate::field::{BlockAt, Kernel, KernelVisitor, Points};
 use crate::gradient::GradientKernel;
 use crate::hash::lattice;
 use crate::lane::{Real, Uint};
@@ -270,7 +270,7 @@ impl Simplex {
             let x = n[a].wmul(U::splat(6)).wsub(sum);
             w[a] = match self.period[a] {
                 0 => x,
-                p => x.rem_euclid(6 * p),
+                p => crate::tiling::rem_lanes(x, 6 * p),
             };
             wsum = wsum.wadd(w[a]);
         }
@@ -416,27 +416,38 @@ impl Simplex {
         (value * sc, grad)
     }
 
+    /// Which specialisation runs: 0 = 2D, 1 = periodic 2D (the z = 0 slice of periodic
+    /// 3D), 2 = 3D, 3 = periodic 3D, 4 = 4D.
+    fn case(&self) -> u8 {
+        match (self.dims, self.is_periodic()) {
+            (2, false) => 0,
+            (2, true) => 1,
+            (3, false) => 2,
+            (3, true) => 3,
+            _ => 4,
+        }
+    }
+
     #[inline(always)]
-    fn eval_any<R: Real, const GRAD: bool>(&self, p: [R; 4]) -> (R, [R; 4]) {
+    fn eval_case<R: Real, const GRAD: bool, const CASE: u8>(&self, p: [R; 4]) -> (R, [R; 4]) {
         let s = R::splat(self.frequency);
         let q = crate::lane::map_array(p, |v| v * s);
         let fr = self.frequency;
-        let per = self.is_periodic();
-        match (self.dims, per) {
-            (2, false) => {
+        match CASE {
+            0 => {
                 let (v, g) = self.eval_d::<R, 2, GRAD, false>([q[0], q[1]]);
                 (v, crate::gradient::scale_grad(g, fr))
             }
-            (2, true) => {
+            1 => {
                 // The z = 0 slice of the periodic 3D noise.
                 let (v, g) = self.eval_d::<R, 3, GRAD, true>([q[0], q[1], R::zero()]);
                 (v, crate::gradient::scale_grad([g[0], g[1]], fr))
             }
-            (3, false) => {
+            2 => {
                 let (v, g) = self.eval_d::<R, 3, GRAD, false>([q[0], q[1], q[2]]);
                 (v, crate::gradient::scale_grad(g, fr))
             }
-            (3, true) => {
+            3 => {
                 let (v, g) = self.eval_d::<R, 3, GRAD, true>([q[0], q[1], q[2]]);
                 (v, crate::gradient::scale_grad(g, fr))
             }
@@ -446,12 +457,48 @@ impl Simplex {
             }
         }
     }
+
+    #[inline(always)]
+    fn eval_any<R: Real, const GRAD: bool>(&self, p: [R; 4]) -> (R, [R; 4]) {
+        match self.case() {
+            0 => self.eval_case::<R, GRAD, 0>(p),
+            1 => self.eval_case::<R, GRAD, 1>(p),
+            2 => self.eval_case::<R, GRAD, 2>(p),
+            3 => self.eval_case::<R, GRAD, 3>(p),
+            _ => self.eval_case::<R, GRAD, 4>(p),
+        }
+    }
 }
 
 impl Kernel for Simplex {
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         self.eval_any::<R, false>(p).0
+    }
+    /// One specialised kernel per case, picked once per block (see [`KernelVisitor`]).
+    fn eval_block_at(&self, level: crate::dispatch::Level, p: Points<'_>, out: &mut [f32]) {
+        let v = BlockAt {
+            level,
+            points: p,
+            out,
+        };
+        match self.case() {
+            0 => v.visit(&Spec::<0>(self)),
+            1 => v.visit(&Spec::<1>(self)),
+            2 => v.visit(&Spec::<2>(self)),
+            3 => v.visit(&Spec::<3>(self)),
+            _ => v.visit(&Spec::<4>(self)),
+        }
+    }
+}
+
+/// The value kernel of one case ([`Simplex::eval_case`]).
+struct Spec<'a, const CASE: u8>(&'a Simplex);
+
+impl<const CASE: u8> Kernel for Spec<'_, CASE> {
+    #[inline(always)]
+    fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
+        self.0.eval_case::<R, false, CASE>(p).0
     }
 }
 

@@ -52,7 +52,7 @@ impl Period {
     pub fn wrap<U: Uint>(&self, axis: usize, c: U) -> U {
         match self.0[axis] {
             0 => c,
-            p => c.rem_euclid(p),
+            p => rem_lanes(c, p),
         }
     }
 
@@ -62,6 +62,18 @@ impl Period {
     pub fn step<U: Uint>(&self, axis: usize, c: U, k: i32) -> U {
         self.wrap(axis, c.wadd(U::splat(k as u32)))
     }
+}
+
+/// `c.rem_euclid(m)` lane by lane, kept out of line: the division cannot be speculated,
+/// so inlined into a kernel it makes the compiler split the lane loop into one branch per
+/// lane even on the non-periodic path (which then cost several times the noise itself).
+/// The division is scalar per lane at every instruction-set level, so the call costs
+/// nothing that matters on the periodic path.
+#[cold]
+#[inline(never)]
+#[must_use]
+pub fn rem_lanes<U: Uint>(c: U, m: u32) -> U {
+    c.rem_euclid(m)
 }
 
 impl Period {

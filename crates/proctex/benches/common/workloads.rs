@@ -187,14 +187,15 @@ pub fn cases(scale: usize) -> Vec<Case> {
         })
     };
     for (name, step) in [("perlin2d", STEP), ("perlin2d_hf", STEP_HF)] {
-        // The fair peer of noise-rs' and FastNoise Lite's Perlin is improved Perlin (the
-        // 2002 algorithm: permutation hash, fixed gradients, quintic fade); the seed-form
-        // Perlin (per-seed gradient/value tables, cubic weight) has its own rows below.
+        // Improved Perlin (Perlin 2002: fixed gradients, quintic fade) with a hashed corner
+        // index, as FastNoise Lite hashes its corners (noise-rs uses a permutation table);
+        // the permutation form has its own rows (`perm_perlin*`) and the seed-form Perlin
+        // (per-seed gradient/value tables, cubic weight) its `seedperlin*` rows.
         add(
             name,
             "proctex",
             n2 * n2,
-            grid2(ImprovedPerlin::new(1, 2), n2, step),
+            grid2(ImprovedPerlin::hashed(1, 2), n2, step),
         );
         add(
             name,
@@ -213,7 +214,7 @@ pub fn cases(scale: usize) -> Vec<Case> {
         "perlin3d",
         "proctex",
         n3 * n3 * n3,
-        grid3(ImprovedPerlin::new(1, 3), n3, STEP * 4.0),
+        grid3(ImprovedPerlin::hashed(1, 3), n3, STEP * 4.0),
     );
     add(
         "perlin3d",
@@ -226,6 +227,18 @@ pub fn cases(scale: usize) -> Vec<Case> {
         "fastnoise-lite",
         n3 * n3 * n3,
         fnl_3d(fnl(T::Perlin, None), n3, STEP * 4.0),
+    );
+    add(
+        "perm_perlin2d",
+        "proctex",
+        n2 * n2,
+        grid2(ImprovedPerlin::new(1, 2), n2, STEP),
+    );
+    add(
+        "perm_perlin3d",
+        "proctex",
+        n3 * n3 * n3,
+        grid3(ImprovedPerlin::new(1, 3), n3, STEP * 4.0),
     );
     add(
         "seedperlin2d",
@@ -300,7 +313,7 @@ pub fn cases(scale: usize) -> Vec<Case> {
     }
     for (name, step) in [("fbm2d", STEP), ("fbm2d_hf", STEP_HF)] {
         let fbm = Fractal::new(
-            ImprovedPerlin::new(1, 2),
+            ImprovedPerlin::hashed(1, 2),
             FractalParams {
                 normalize: false,
                 ..FractalParams::fbm(6)
