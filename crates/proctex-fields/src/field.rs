@@ -120,32 +120,49 @@ pub trait Kernel: Send + Sync {
     /// Value at the point `p = [x, y, z, t]` (a kernel of lower dimension ignores the rest).
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R;
 
-    /// Evaluates a block at `level` ([`run_kernel_at`] calls this). The default drives
-    /// [`Kernel::eval_lanes`] over the block ([`run_lanes_at`]); a kernel that is a family
-    /// of configurations overrides it to pick its specialised kernel once per block
-    /// ([`KernelVisitor`]).
-    fn eval_block_at(&self, level: Level, p: Points<'_>, out: &mut [f32]) {
-        run_lanes_at(level, self, p, out);
+    /// Calls `v` with the kernel that evaluates this one's configuration: `self` by
+    /// default; a kernel that is a family of configurations (Worley, simplex, improved
+    /// Perlin) matches them here once and passes one small specialised kernel, and a
+    /// wrapper (a fractal sum) passes itself rebuilt over its source's specialisation
+    /// (see [`KernelVisitor`]).
+    fn specialised<V: KernelVisitor>(&self, v: V) -> V::Output
+    where
+        Self: Sized,
+    {
+        v.visit(self)
+    }
+
+    /// Evaluates a block at `level` ([`run_kernel_at`] calls this): the specialised kernel
+    /// ([`Kernel::specialised`]) driven over the block by [`run_lanes_at`].
+    fn eval_block_at(&self, level: Level, p: Points<'_>, out: &mut [f32])
+    where
+        Self: Sized,
+    {
+        self.specialised(BlockAt {
+            level,
+            points: p,
+            out,
+        });
     }
 }
 
 /// Evaluates `k` over a block, 8 or 16 lanes at a time, at the preferred instruction-set level
 /// of the running CPU ([`crate::dispatch::preferred`]). The tail is padded by repeating its last point,
 /// so every point passes through the same lane code.
-pub fn run_kernel<K: Kernel + ?Sized>(k: &K, p: Points<'_>, out: &mut [f32]) {
+pub fn run_kernel<K: Kernel>(k: &K, p: Points<'_>, out: &mut [f32]) {
     run_kernel_at(crate::dispatch::preferred(), k, p, out);
 }
 
 /// [`run_kernel`] at a chosen level (a level the CPU lacks falls back to the best one below
 /// it that the CPU has), through [`Kernel::eval_block_at`].
-pub fn run_kernel_at<K: Kernel + ?Sized>(level: Level, k: &K, p: Points<'_>, out: &mut [f32]) {
+pub fn run_kernel_at<K: Kernel>(level: Level, k: &K, p: Points<'_>, out: &mut [f32]) {
     k.eval_block_at(level, p, out);
 }
 
 /// The lane driver: [`Kernel::eval_lanes`] over the block at `level`, 8 or 16 lanes at a
 /// time inside a `#[target_feature]` function (the kernel is inlined into it, so it is
 /// compiled for that level).
-pub fn run_lanes_at<K: Kernel + ?Sized>(level: Level, k: &K, p: Points<'_>, out: &mut [f32]) {
+pub fn run_lanes_at<K: Kernel>(level: Level, k: &K, p: Points<'_>, out: &mut [f32]) {
     #[cfg(target_arch = "x86_64")]
     {
         let best = crate::dispatch::detected();
@@ -167,19 +184,19 @@ pub fn run_lanes_at<K: Kernel + ?Sized>(level: Level, k: &K, p: Points<'_>, out:
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn run_avx2<K: Kernel + ?Sized>(k: &K, p: Points<'_>, out: &mut [f32]) {
+unsafe fn run_avx2<K: Kernel>(k: &K, p: Points<'_>, out: &mut [f32]) {
     run_lanes::<F32x8, K>(k, p, out);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512bw,avx512dq")]
-unsafe fn run_avx512<K: Kernel + ?Sized>(k: &K, p: Points<'_>, out: &mut [f32]) {
+unsafe fn run_avx512<K: Kernel>(k: &K, p: Points<'_>, out: &mut [f32]) {
     run_lanes::<F32x16, K>(k, p, out);
 }
 
 /// Runs `k` over the block with lane type `L`; the tail is padded by repeating its last point.
 #[inline(always)]
-fn run_lanes<L: Real, K: Kernel + ?Sized>(k: &K, p: Points<'_>, out: &mut [f32]) {
+fn run_lanes<L: Real, K: Kernel>(k: &K, p: Points<'_>, out: &mut [f32]) {
     let n = p.len();
     let w = L::LANES;
     assert_eq!(out.len(), n, "output length differs from the point count");

@@ -72,7 +72,7 @@
 //! node = "noise"
 //! ```
 
-use crate::field::Kernel;
+use crate::field::{Kernel, KernelVisitor};
 use crate::gradient::GradientKernel;
 use crate::lane::Real;
 
@@ -394,14 +394,67 @@ fn octave_point<R: Real>(p: [R; 4], o: &Octave) -> [R; 4] {
     crate::lane::gen_array(|a| p[a] * f + R::splat(o.drift[a]))
 }
 
+/// The fractal sum of `source` over `octaves` at `p`.
+#[inline(always)]
+fn fractal_sum<R: Real, K: Kernel>(
+    source: &K,
+    kind: FractalKind,
+    octaves: &[Octave],
+    p: [R; 4],
+) -> R {
+    let mut state = FractalState::new();
+    for o in octaves {
+        state.step(kind, o, source.eval_lanes(octave_point(p, o)));
+    }
+    state.finish()
+}
+
 impl<K: Kernel> Kernel for Fractal<K> {
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
-        let mut state = FractalState::new();
-        for o in &self.octaves {
-            state.step(self.kind, o, self.source.eval_lanes(octave_point(p, o)));
-        }
-        state.finish()
+        fractal_sum(&self.source, self.kind, &self.octaves, p)
+    }
+    /// The sum rebuilt over the source's specialised kernel ([`Kernel::specialised`]), so a
+    /// fractal of a kernel family runs that family's small per-configuration loop.
+    fn specialised<V: KernelVisitor>(&self, v: V) -> V::Output {
+        self.source.specialised(Over {
+            kind: self.kind,
+            octaves: &self.octaves,
+            v,
+        })
+    }
+}
+
+/// Visitor that wraps the kernel it is given in a fractal sum and passes that on to `v`.
+struct Over<'a, V> {
+    kind: FractalKind,
+    octaves: &'a [Octave],
+    v: V,
+}
+
+impl<V: KernelVisitor> KernelVisitor for Over<'_, V> {
+    type Output = V::Output;
+    #[inline(always)]
+    fn visit<K: Kernel>(self, k: &K) -> V::Output {
+        self.v.visit(&SumOf {
+            source: k,
+            kind: self.kind,
+            octaves: self.octaves,
+        })
+    }
+}
+
+/// A fractal sum over a borrowed (specialised) source.
+struct SumOf<'a, K> {
+    source: &'a K,
+    kind: FractalKind,
+    octaves: &'a [Octave],
+}
+
+impl<K: Kernel> Kernel for SumOf<'_, K> {
+    #[inline(always)]
+    fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
+        fractal_sum(self.source, self.kind, self.octaves, p)
     }
 }
 

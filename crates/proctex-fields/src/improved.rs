@@ -78,7 +78,7 @@
 //! ```
 
 use crate::fade::Fade;
-use crate::field::{BlockAt, Kernel, KernelVisitor, Points};
+use crate::field::{Kernel, KernelVisitor};
 use crate::gradient::GradientKernel;
 use crate::hash::{multiplicative, SplitMix};
 use crate::lane::{Real, Uint};
@@ -446,12 +446,7 @@ impl Kernel for ImprovedPerlin {
     }
     /// One specialised kernel per dimension and hash form, picked once per block (the
     /// combined kernel is too large to keep its lanes in registers).
-    fn eval_block_at(&self, level: crate::dispatch::Level, p: Points<'_>, out: &mut [f32]) {
-        let v = BlockAt {
-            level,
-            points: p,
-            out,
-        };
+    fn specialised<V: KernelVisitor>(&self, v: V) -> V::Output {
         match (self.source == PermutationSource::Hashed, self.dims) {
             (true, 1) => v.visit(&Spec::<1, true>(self)),
             (true, 2) => v.visit(&Spec::<2, true>(self)),

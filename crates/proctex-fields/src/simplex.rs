@@ -94,7 +94,7 @@
 //! node = "noise"
 //! ```
 
-use crate::field::{BlockAt, Kernel, KernelVisitor, Points};
+use crate::field::{Kernel, KernelVisitor};
 use crate::gradient::GradientKernel;
 use crate::hash::lattice;
 use crate::lane::{Real, Uint};
@@ -476,12 +476,7 @@ impl Kernel for Simplex {
         self.eval_any::<R, false>(p).0
     }
     /// One specialised kernel per case, picked once per block (see [`KernelVisitor`]).
-    fn eval_block_at(&self, level: crate::dispatch::Level, p: Points<'_>, out: &mut [f32]) {
-        let v = BlockAt {
-            level,
-            points: p,
-            out,
-        };
+    fn specialised<V: KernelVisitor>(&self, v: V) -> V::Output {
         match self.case() {
             0 => v.visit(&Spec::<0>(self)),
             1 => v.visit(&Spec::<1>(self)),

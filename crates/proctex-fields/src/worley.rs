@@ -128,7 +128,7 @@
 //! node = "noise"
 //! ```
 
-use crate::field::{BlockAt, Kernel, KernelVisitor, LanesAt, Points};
+use crate::field::{Kernel, KernelVisitor, LanesAt};
 use crate::hash::{lattice, mix32, AXIS_PRIMES};
 use crate::lane::{Mask, Real, Uint};
 use crate::sparse_convolution::{
@@ -785,7 +785,7 @@ impl Worley {
     /// Calls `v` with the kernel specialised for this configuration: dimension, metric,
     /// point process and, for cubic cells, output tracking, search radius and adaptivity
     /// (see [`KernelVisitor`]).
-    fn specialised<V: KernelVisitor>(&self, v: V) -> V::Output {
+    fn by_dims<V: KernelVisitor>(&self, v: V) -> V::Output {
         if self.dims == 2 {
             self.by_metric::<V, 2>(v)
         } else {
@@ -877,14 +877,10 @@ impl<M: MetricOp, const D: usize> Kernel for Poisson<'_, M, D> {
 impl Kernel for Worley {
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
-        self.specialised(LanesAt(p))
+        self.by_dims(LanesAt(p))
     }
-    fn eval_block_at(&self, level: crate::dispatch::Level, p: Points<'_>, out: &mut [f32]) {
-        self.specialised(BlockAt {
-            level,
-            points: p,
-            out,
-        });
+    fn specialised<V: KernelVisitor>(&self, v: V) -> V::Output {
+        self.by_dims(v)
     }
 }
 
