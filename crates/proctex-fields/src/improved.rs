@@ -178,7 +178,7 @@ const GRAD4: [[f32; 32]; 4] = grad4();
 
 /// `g(h)·o` for the 16 reference gradients ([`grad3`]) without a table: the first term is
 /// `o₀` for `h < 8`, else `o₁`; the second `o₁` for `h < 4`, `o₀` for `h ∈ {12, 14}`, else
-/// `o₂` (0 in 2D); bits 0 and 1 of `h` flip their signs (by xor of the sign bit). `h < 16`.
+/// `o₂` (0 in 2D); bits 0 and 1 of `h` flip their signs. `h < 16`.
 ///
 /// Computed as `(0 + first) + second`, which gives the same bits as the table form
 /// `((0 + g₀o₀) + g₁o₁) + g₂o₂` (gradient components in `{0, ±1}`): a product with a zero
@@ -194,8 +194,12 @@ fn grad_dot<R: Real, const D: usize>(h: R::U, o: [R; D]) -> R {
         o[1],
         R::select((h & R::U::splat(13)).eq(R::U::splat(12)), o[0], oz),
     );
-    let first = R::from_bits(first.to_bits() ^ (h << 31));
-    let second = R::from_bits(second.to_bits() ^ ((h >> 1) << 31));
+    // Sign flips by select, not by xor-ing `h << 31` into the sign bit: with a multiplicative
+    // hash `h = k·K >> 28` LLVM rewrites `(k·K >> 28) << 31` as a multiply by `K << 3`
+    // (two more 512-bit multiplies per corner). Negation flips the sign bit, so the bits
+    // are the same.
+    let first = R::select((h & R::U::splat(1)).eq(zero), first, -first);
+    let second = R::select((h & R::U::splat(2)).eq(zero), second, -second);
     (R::zero() + first) + second
 }
 
@@ -296,16 +300,18 @@ impl ImprovedPerlin {
 
     #[inline(always)]
     fn eval_d<R: Real, const D: usize, const GRAD: bool>(&self, p: [R; D]) -> (R, [R; D]) {
-        self.eval_core::<R, D, GRAD, false>(p)
+        self.eval_core::<R, D, GRAD, false, true>(p)
     }
 
     #[inline(always)]
     fn eval_hashed<R: Real, const D: usize, const GRAD: bool>(&self, p: [R; D]) -> (R, [R; D]) {
-        self.eval_core::<R, D, GRAD, true>(p)
+        self.eval_core::<R, D, GRAD, true, true>(p)
     }
 
     #[inline(always)]
-    fn eval_core<R: Real, const D: usize, const GRAD: bool, const HASHED: bool>(
+    /// `PER = false` skips the period wrap (the caller knows no axis is periodic; the wrap
+    /// would change nothing).
+    fn eval_core<R: Real, const D: usize, const GRAD: bool, const HASHED: bool, const PER: bool>(
         &self,
         p: [R; D],
     ) -> (R, [R; D]) {
@@ -316,7 +322,11 @@ impl ImprovedPerlin {
         for a in 0..D {
             let fl = p[a].floor();
             let c = p[a].floor_to_u();
-            cell[a] = [self.period.wrap(a, c), self.period.step(a, c, 1)];
+            cell[a] = if PER {
+                [self.period.wrap(a, c), self.period.step(a, c, 1)]
+            } else {
+                [c, c.wadd(R::U::splat(1))]
+            };
             // The clamp changes no in-range value; it keeps NaN, ±∞ and |x| ≥ 2³¹ finite.
             f[a] = (p[a] - fl).clamp(0.0, 1.0);
             u[a] = Fade::Quintic.weights(f[a]).1;
@@ -444,26 +454,39 @@ impl Kernel for ImprovedPerlin {
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         self.eval_any::<R, false>(p).0
     }
-    /// One specialised kernel per dimension and hash form, picked once per block (the
-    /// combined kernel is too large to keep its lanes in registers).
+    /// One specialised kernel per dimension, hash form and periodicity, picked once per
+    /// block (the combined kernel is too large to keep its lanes in registers).
     fn specialised<V: KernelVisitor>(&self, v: V) -> V::Output {
-        match (self.source == PermutationSource::Hashed, self.dims) {
-            (true, 1) => v.visit(&Spec::<1, true>(self)),
-            (true, 2) => v.visit(&Spec::<2, true>(self)),
-            (true, 3) => v.visit(&Spec::<3, true>(self)),
-            (true, _) => v.visit(&Spec::<4, true>(self)),
-            (false, 1) => v.visit(&Spec::<1, false>(self)),
-            (false, 2) => v.visit(&Spec::<2, false>(self)),
-            (false, 3) => v.visit(&Spec::<3, false>(self)),
-            (false, _) => v.visit(&Spec::<4, false>(self)),
+        match (
+            self.source == PermutationSource::Hashed,
+            self.dims,
+            self.period.is_periodic(),
+        ) {
+            (true, 1, false) => v.visit(&Spec::<1, true, false>(self)),
+            (true, 2, false) => v.visit(&Spec::<2, true, false>(self)),
+            (true, 3, false) => v.visit(&Spec::<3, true, false>(self)),
+            (true, _, false) => v.visit(&Spec::<4, true, false>(self)),
+            (false, 1, false) => v.visit(&Spec::<1, false, false>(self)),
+            (false, 2, false) => v.visit(&Spec::<2, false, false>(self)),
+            (false, 3, false) => v.visit(&Spec::<3, false, false>(self)),
+            (false, _, false) => v.visit(&Spec::<4, false, false>(self)),
+            (true, 1, true) => v.visit(&Spec::<1, true, true>(self)),
+            (true, 2, true) => v.visit(&Spec::<2, true, true>(self)),
+            (true, 3, true) => v.visit(&Spec::<3, true, true>(self)),
+            (true, _, true) => v.visit(&Spec::<4, true, true>(self)),
+            (false, 1, true) => v.visit(&Spec::<1, false, true>(self)),
+            (false, 2, true) => v.visit(&Spec::<2, false, true>(self)),
+            (false, 3, true) => v.visit(&Spec::<3, false, true>(self)),
+            (false, _, true) => v.visit(&Spec::<4, false, true>(self)),
         }
     }
 }
 
-/// The value kernel of one dimension and hash form ([`ImprovedPerlin::eval_core`]).
-struct Spec<'a, const D: usize, const HASHED: bool>(&'a ImprovedPerlin);
+/// The value kernel of one dimension, hash form and periodicity
+/// ([`ImprovedPerlin::eval_core`]).
+struct Spec<'a, const D: usize, const HASHED: bool, const PER: bool>(&'a ImprovedPerlin);
 
-impl<const D: usize, const HASHED: bool> Kernel for Spec<'_, D, HASHED> {
+impl<const D: usize, const HASHED: bool, const PER: bool> Kernel for Spec<'_, D, HASHED, PER> {
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         let s = R::splat(self.0.frequency);
@@ -471,7 +494,7 @@ impl<const D: usize, const HASHED: bool> Kernel for Spec<'_, D, HASHED> {
         for a in 0..D {
             q[a] = p[a] * s;
         }
-        self.0.eval_core::<R, D, false, HASHED>(q).0
+        self.0.eval_core::<R, D, false, HASHED, PER>(q).0
     }
 }
 
