@@ -120,11 +120,23 @@ const SKEW: [(f32, f32); 3] = [
     ),
 ];
 
-/// 2D gradients, indexed by the top 3 hash bits.
+/// 2D gradients, indexed by the top 3 hash bits (the kernel selects them without the
+/// table, [`Simplex::grad`]; a test checks both agree).
+#[cfg(test)]
 const GRAD2: [[f32; 8]; 2] = [
     [1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 0.0, 0.0],
     [1.0, 1.0, -1.0, -1.0, 0.0, 0.0, 1.0, -1.0],
 ];
+
+/// `+1` where `i & bit` is 0, else `−1`.
+#[inline(always)]
+fn unit_sign<R: Real>(i: R::U, bit: u32) -> R {
+    R::select(
+        (i & R::U::splat(bit)).eq(R::U::splat(0)),
+        R::one(),
+        -R::one(),
+    )
+}
 
 /// 3D gradients: the 12 cube edges (entries 12..16 unused).
 const GRAD3: [[f32; 16]; 3] = [
@@ -317,7 +329,24 @@ impl Simplex {
     #[inline(always)]
     fn grad<R: Real, const D: usize>(h: R::U, a: usize) -> R {
         match D {
-            2 => R::gather(&GRAD2[a], h >> 29),
+            2 => {
+                // GRAD2[a][h >> 29] by selects instead of a gather (same values, so the
+                // same bits; a 16-lane gather costs more than the whole selection):
+                // x: ±1 by bit 0 for i < 6, else 0; y: ±1 by bit 1 for i < 4, 0 for
+                // i ∈ {4, 5}, ±1 by bit 0 for i ∈ {6, 7}.
+                let i = h >> 29;
+                let six = (i & R::U::splat(6)).eq(R::U::splat(6));
+                if a == 0 {
+                    R::select(six, R::zero(), unit_sign::<R>(i, 1))
+                } else {
+                    let low = (i & R::U::splat(4)).eq(R::U::splat(0));
+                    R::select(
+                        low,
+                        unit_sign::<R>(i, 2),
+                        R::select(six, unit_sign::<R>(i, 1), R::zero()),
+                    )
+                }
+            }
             3 => {
                 // Multiply-shift reduction of 16 hash bits to 0..12.
                 let i = ((h >> 16).wmul(R::U::splat(12))) >> 16;
@@ -501,5 +530,26 @@ impl GradientKernel for Simplex {
     #[inline(always)]
     fn eval_grad_lanes<R: Real>(&self, p: [R; 4]) -> (R, [R; 4]) {
         self.eval_any::<R, true>(p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn selected_2d_gradients_equal_the_table() {
+        for i in 0..8u32 {
+            for low in [0, 0x1234_5678 >> 3, (1 << 29) - 1] {
+                let h = (i << 29) | low;
+                for a in 0..2 {
+                    assert_eq!(
+                        Simplex::grad::<f32, 2>(h, a).to_bits(),
+                        GRAD2[a][i as usize].to_bits(),
+                        "index {i}, axis {a}"
+                    );
+                }
+            }
+        }
     }
 }
