@@ -29,11 +29,17 @@ pub fn mix32<U: Uint>(mut x: U) -> U {
 #[inline(always)]
 #[must_use]
 pub fn lattice<U: Uint, const D: usize>(seed: u32, coords: [U; D]) -> U {
+    mix32(key(seed, coords))
+}
+
+/// The unmixed key of [`lattice`] and [`multiplicative`]: `seed ⊕ c₀·p₀ ⊕ c₁·p₁ ⊕ …`.
+#[inline(always)]
+fn key<U: Uint, const D: usize>(seed: u32, coords: [U; D]) -> U {
     let mut h = U::splat(seed);
     for (a, c) in coords.into_iter().enumerate() {
         h = h ^ c.wmul(U::splat(AXIS_PRIMES[a]));
     }
-    mix32(h)
+    h
 }
 
 /// Multiplier of [`multiplicative`] (FastNoise Lite's hash constant, an odd number with
@@ -53,10 +59,7 @@ pub const MULT_HASH: u32 = 0x27d4_eb2d;
 #[inline(always)]
 #[must_use]
 pub fn multiplicative<U: Uint, const D: usize>(seed: u32, coords: [U; D]) -> U {
-    let mut h = U::splat(seed);
-    for (a, c) in coords.into_iter().enumerate() {
-        h = h ^ c.wmul(U::splat(AXIS_PRIMES[a]));
-    }
+    let h = key(seed, coords);
     (h ^ (h >> 16)).wmul(U::splat(MULT_HASH))
 }
 

@@ -457,27 +457,24 @@ impl Kernel for ImprovedPerlin {
     /// One specialised kernel per dimension, hash form and periodicity, picked once per
     /// block (the combined kernel is too large to keep its lanes in registers).
     fn specialised<V: KernelVisitor>(&self, v: V) -> V::Output {
-        match (
-            self.source == PermutationSource::Hashed,
-            self.dims,
-            self.period.is_periodic(),
-        ) {
-            (true, 1, false) => v.visit(&Spec::<1, true, false>(self)),
-            (true, 2, false) => v.visit(&Spec::<2, true, false>(self)),
-            (true, 3, false) => v.visit(&Spec::<3, true, false>(self)),
-            (true, _, false) => v.visit(&Spec::<4, true, false>(self)),
-            (false, 1, false) => v.visit(&Spec::<1, false, false>(self)),
-            (false, 2, false) => v.visit(&Spec::<2, false, false>(self)),
-            (false, 3, false) => v.visit(&Spec::<3, false, false>(self)),
-            (false, _, false) => v.visit(&Spec::<4, false, false>(self)),
-            (true, 1, true) => v.visit(&Spec::<1, true, true>(self)),
-            (true, 2, true) => v.visit(&Spec::<2, true, true>(self)),
-            (true, 3, true) => v.visit(&Spec::<3, true, true>(self)),
-            (true, _, true) => v.visit(&Spec::<4, true, true>(self)),
-            (false, 1, true) => v.visit(&Spec::<1, false, true>(self)),
-            (false, 2, true) => v.visit(&Spec::<2, false, true>(self)),
-            (false, 3, true) => v.visit(&Spec::<3, false, true>(self)),
-            (false, _, true) => v.visit(&Spec::<4, false, true>(self)),
+        let hashed = self.source == PermutationSource::Hashed;
+        match (hashed, self.period.is_periodic()) {
+            (true, false) => self.by_dims::<V, true, false>(v),
+            (false, false) => self.by_dims::<V, false, false>(v),
+            (true, true) => self.by_dims::<V, true, true>(v),
+            (false, true) => self.by_dims::<V, false, true>(v),
+        }
+    }
+}
+
+impl ImprovedPerlin {
+    /// [`Kernel::specialised`] for one hash form and periodicity: the dimension.
+    fn by_dims<V: KernelVisitor, const HASHED: bool, const PER: bool>(&self, v: V) -> V::Output {
+        match self.dims {
+            1 => v.visit(&Spec::<1, HASHED, PER>(self)),
+            2 => v.visit(&Spec::<2, HASHED, PER>(self)),
+            3 => v.visit(&Spec::<3, HASHED, PER>(self)),
+            _ => v.visit(&Spec::<4, HASHED, PER>(self)),
         }
     }
 }
