@@ -4,7 +4,7 @@
 //! `cargo run --release -p proctex-fields --example levels -- [KERNEL] [LEVEL] [ROWS]`
 //! KERNEL: perlin2d, perlin3d (improved Perlin, hashed), perm2d, perm3d (improved Perlin,
 //! seeded permutation), seed2d, seed3d (seed-form Perlin), simplex2d, simplex3d, fbm2d
-//! (6 octaves of hashed improved Perlin), value2d; LEVEL: portable, avx2, avx512 or all (default all); ROWS default 256.
+//! (6 octaves of hashed improved Perlin), value2d, worley2d (F1, Euclidean); LEVEL: portable, avx2, avx512 or all (default all); ROWS default 256.
 
 use std::time::Instant;
 
@@ -14,6 +14,7 @@ use proctex_fields::improved::ImprovedPerlin;
 use proctex_fields::perlin::Perlin;
 use proctex_fields::simplex::Simplex;
 use proctex_fields::value::ValueNoise;
+use proctex_fields::worley::Worley;
 use proctex_fields::{run_kernel_at, Kernel, Points};
 
 fn time<K: Kernel>(k: &K, dims: usize, level: Level, rows: usize) -> f64 {
@@ -58,6 +59,7 @@ fn main() {
             "simplex2d" => time(&Simplex::new(1, 2), 2, l, rows),
             "simplex3d" => time(&Simplex::new(1, 3), 3, l, rows),
             "value2d" => time(&ValueNoise::new(1, 2), 2, l, rows),
+            "worley2d" => time(&Worley::new(1, 2), 2, l, rows),
             "fbm2d" => {
                 let p = FractalParams {
                     normalize: false,

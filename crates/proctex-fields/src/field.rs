@@ -202,6 +202,13 @@ fn run_lanes<L: Real, K: Kernel>(k: &K, p: Points<'_>, out: &mut [f32]) {
     assert_eq!(out.len(), n, "output length differs from the point count");
     let mut i = 0;
     while i + w <= n {
+        // An empty `asm` block (`black_box(())`: no instruction, no operand) so that LLVM's
+        // loop vectoriser leaves this loop alone: the body is already one vector per
+        // operation, and the vectoriser otherwise sometimes "vectorises" the loop over
+        // blocks as well — four blocks at a time in 128-bit registers, with gathers and
+        // scatters through stack copies of the lanes (see `axes!` for the same effect on
+        // the kernels' own loops).
+        core::hint::black_box(());
         let lanes = [
             L::load(&p.x[i..]),
             L::load(&p.y[i..]),

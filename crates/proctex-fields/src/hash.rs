@@ -36,10 +36,48 @@ pub fn lattice<U: Uint, const D: usize>(seed: u32, coords: [U; D]) -> U {
 #[inline(always)]
 fn key<U: Uint, const D: usize>(seed: u32, coords: [U; D]) -> U {
     let mut h = U::splat(seed);
-    for (a, c) in coords.into_iter().enumerate() {
-        h = h ^ c.wmul(U::splat(AXIS_PRIMES[a]));
-    }
+    axes!(a < D, h = h ^ coords[a].wmul(U::splat(AXIS_PRIMES[a])));
     h
+}
+
+/// [`lattice`] at the corners `cell + δ`, `δ ∈ {0, 1}ᴰ`, of one cell, with the key's
+/// products computed once per cell: `(cₐ + 1)·pₐ = cₐ·pₐ + pₐ` in wrapping arithmetic, so a
+/// corner costs D selects instead of D multiplies, and gives the same bits as [`lattice`].
+#[derive(Clone, Copy, Debug)]
+pub struct CellKeys<U, const D: usize> {
+    seed: U,
+    /// `cₐ·pₐ`.
+    down: [U; D],
+    /// `(cₐ + 1)·pₐ`.
+    up: [U; D],
+}
+
+impl<U: Uint, const D: usize> CellKeys<U, D> {
+    /// The products for `cell` under `seed`.
+    #[inline(always)]
+    #[must_use]
+    pub fn new(seed: u32, cell: [U; D]) -> Self {
+        let mut down = [U::splat(0); D];
+        let mut up = [U::splat(0); D];
+        axes!(a < D, {
+            let p = U::splat(AXIS_PRIMES[a]);
+            down[a] = cell[a].wmul(p);
+            up[a] = down[a].wadd(p);
+        });
+        CellKeys {
+            seed: U::splat(seed),
+            down,
+            up,
+        }
+    }
+    /// [`lattice`] of the corner that is one step up along the axes where `step[a]` is set.
+    #[inline(always)]
+    #[must_use]
+    pub fn lattice(&self, step: [U::M; D]) -> U {
+        let mut h = self.seed;
+        axes!(a < D, h = h ^ U::select(step[a], self.up[a], self.down[a]));
+        mix32(h)
+    }
 }
 
 /// Multiplier of [`multiplicative`] (FastNoise Lite's hash constant, an odd number with
@@ -123,6 +161,34 @@ mod tests {
         let h = lattice::<U32x8, 2>(99, [xs, ys]);
         for i in 0..WIDTH {
             assert_eq!(h.0[i], lattice::<u32, 2>(99, [xs.0[i], 17]));
+        }
+    }
+
+    #[test]
+    fn cell_keys_equal_lattice_at_every_corner() {
+        use crate::lane::{M32x8, Uint};
+        let cx = U32x8(core::array::from_fn(|i| (i as i32 * 977 - 3000) as u32));
+        let cy = U32x8(core::array::from_fn(|i| {
+            (i as u32).wrapping_mul(0x9e37_79b9)
+        }));
+        let keys = CellKeys::new(7, [cx, cy]);
+        for corner in 0..4u32 {
+            // A different corner per lane too: lane i steps by the bits of corner ^ i.
+            let m = |axis: u32| {
+                M32x8(core::array::from_fn(|i| {
+                    if ((corner ^ i as u32) >> axis) & 1 == 1 {
+                        u32::MAX
+                    } else {
+                        0
+                    }
+                }))
+            };
+            let h = keys.lattice([m(0), m(1)]);
+            for i in 0..WIDTH {
+                let d = corner ^ i as u32;
+                let c = [cx.0[i].wadd(d & 1), cy.0[i].wadd(d >> 1 & 1)];
+                assert_eq!(h.0[i], lattice::<u32, 2>(7, c), "corner {corner}, lane {i}");
+            }
         }
     }
 

@@ -319,7 +319,11 @@ impl ImprovedPerlin {
         let mut f = [R::zero(); D];
         let mut u = [R::zero(); D];
         let mut du = [R::zero(); D];
-        for a in 0..D {
+        // Axes are stepped through with `axes!` (written out), not a loop: see `axes!`
+        // (macros.rs) for what LLVM's loop vectoriser does to such loops otherwise. (The
+        // corner loop is unrolled by LLVM; a `black_box(())` in it, as in simplex, made
+        // 3D 25% slower.)
+        axes!(a < D, {
             let fl = p[a].floor();
             let c = p[a].floor_to_u();
             cell[a] = if PER {
@@ -333,7 +337,7 @@ impl ImprovedPerlin {
             if GRAD {
                 du[a] = Fade::Quintic.slope(f[a]);
             }
-        }
+        });
         // Permutation hashes of every corner, level by level: the reference chain
         // `P[P[P[X] + Y] + Z]` shares its prefixes between corners (corner bit `a` is axis
         // `a`), so D = 3 takes 2 + 4 + 8 lookups instead of 8 × 3. The trailing levels of
@@ -361,66 +365,51 @@ impl ImprovedPerlin {
         let mut grad = [[R::zero(); D]; 16];
         for corner in 0..(1usize << D) {
             let mut h = hashes[corner];
+            let mut o = [R::zero(); D];
+            let mut c = [R::U::splat(0); D];
+            axes!(a < D, {
+                let up = corner >> a & 1 == 1;
+                o[a] = if up { f[a] - R::one() } else { f[a] };
+                c[a] = cell[a][usize::from(up)];
+            });
             if HASHED {
-                let mut c = [R::U::splat(0); D];
-                for a in 0..D {
-                    c[a] = cell[a][corner >> a & 1];
-                }
                 // Top bits of the hash: 16 gradients (1D–3D) or 32 (4D).
                 h = multiplicative(self.seed, c) >> if D == 4 { 27 } else { 28 };
-            }
-            let mut o = [R::zero(); D];
-            for a in 0..D {
-                o[a] = if corner >> a & 1 == 1 {
-                    f[a] - R::one()
-                } else {
-                    f[a]
-                };
             }
             if D == 2 || D == 3 {
                 val[corner] = grad_dot(h, o);
                 if GRAD {
-                    for a in 0..D {
-                        grad[corner][a] = R::gather(&GRAD3[a], h);
+                    axes!(a < D, grad[corner][a] = R::gather(&GRAD3[a], h));
+                }
+            } else {
+                let mut v = R::zero();
+                axes!(a < D, {
+                    let g = match D {
+                        1 => R::gather(&GRAD1, h),
+                        4 => R::gather(&GRAD4[a], h),
+                        _ => R::gather(&GRAD3[a], h),
+                    };
+                    v = v + g * o[a];
+                    if GRAD {
+                        grad[corner][a] = g;
                     }
-                }
-                continue;
+                });
+                val[corner] = v;
             }
-            let mut v = R::zero();
-            for a in 0..D {
-                let o = if corner >> a & 1 == 1 {
-                    f[a] - R::one()
-                } else {
-                    f[a]
-                };
-                let g = match D {
-                    1 => R::gather(&GRAD1, h),
-                    4 => R::gather(&GRAD4[a], h),
-                    _ => R::gather(&GRAD3[a], h),
-                };
-                v = v + g * o;
-                if GRAD {
-                    grad[corner][a] = g;
-                }
-            }
-            val[corner] = v;
         }
         // Nested lerps, x first (the reference order).
-        let mut n = 1usize << D;
-        for a in 0..D {
-            n >>= 1;
+        axes!(a < D, {
+            let n = 1usize << (D - 1 - a);
             for j in 0..n {
                 let (lo, hi) = (val[2 * j], val[2 * j + 1]);
                 val[j] = lo + u[a] * (hi - lo);
                 if GRAD {
                     let (glo, ghi) = (grad[2 * j], grad[2 * j + 1]);
-                    for b in 0..D {
-                        grad[j][b] = glo[b] + u[a] * (ghi[b] - glo[b]);
-                    }
+                    axes!(b < D, grad[j][b] = glo[b] + u[a] * (ghi[b] - glo[b]));
                     grad[j][a] = grad[j][a] + du[a] * (hi - lo);
                 }
             }
-        }
+        });
         (val[0], grad[0])
     }
 
@@ -488,9 +477,7 @@ impl<const D: usize, const HASHED: bool, const PER: bool> Kernel for Spec<'_, D,
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         let s = R::splat(self.0.frequency);
         let mut q = [R::zero(); D];
-        for a in 0..D {
-            q[a] = p[a] * s;
-        }
+        axes!(a < D, q[a] = p[a] * s);
         self.0.eval_core::<R, D, false, HASHED, PER>(q).0
     }
 }

@@ -25,3 +25,37 @@ macro_rules! dispatch_dims {
         }
     }};
 }
+
+/// `for $a in 0..$n { $body }` for `$n ≤ 4` (the axes of a point) written out, without a
+/// loop: each copy of the body sees `$a` as a constant.
+///
+/// A kernel's loop over its axes works on whole lane arrays (sixteen floats per value at
+/// the AVX-512 level), which can make its body too large for LLVM to unroll; its loop
+/// vectoriser then vectorises the loop *across the axes* — several axes at a time in
+/// 128-bit registers, with the per-axis lane arrays left in stack memory and moved by
+/// gathers and scatters — several times slower than the one vector instruction per
+/// lane-array operation of the unrolled code (seen with `perf` for 3D improved Perlin once
+/// `floor` became a rounding instruction). Written out, there is no loop to vectorise.
+macro_rules! axes {
+    ($a:ident < $n:expr, $body:expr) => {{
+        const { assert!($n <= 4, "axes!: at most four axes") };
+        written_out!($a < $n, [0 1 2 3], $body)
+    }};
+}
+
+/// One copy of `$body` per listed index below `$n`, with `$a` bound to it.
+macro_rules! written_out {
+    ($a:ident < $n:expr, [$($i:literal)*], $body:expr) => {{
+        $(
+            if $i < $n {
+                // A copy for an index past `$n` is dead code; its constant indices into
+                // arrays of `$n` elements would trip the lint.
+                #[allow(unconditional_panic)]
+                {
+                    let $a: usize = $i;
+                    $body;
+                }
+            }
+        )*
+    }};
+}

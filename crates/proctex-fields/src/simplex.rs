@@ -96,7 +96,7 @@
 
 use crate::field::{Kernel, KernelVisitor};
 use crate::gradient::GradientKernel;
-use crate::hash::lattice;
+use crate::hash::{lattice, CellKeys};
 use crate::lane::{Real, Uint};
 use crate::tiling::TilingError;
 
@@ -136,6 +136,26 @@ fn unit_sign<R: Real>(i: R::U, bit: u32) -> R {
         R::one(),
         -R::one(),
     )
+}
+
+/// `GRAD2[·][h >> 29] · d` without forming the gradient: the first term is `d₀` for
+/// `i = h >> 29 < 6`, else `d₁`, signed by bit 0 of `i`; the second is `d₁` for `i < 4`,
+/// else `+0`, signed by bit 1; the sign flips are xors of hash bits into the sign bits.
+///
+/// Summed as `(0 + first) + second`, the same bits as the component form
+/// `(0 + g₀d₀) + g₁d₁` with `gₐ ∈ {0, ±1}` and finite `d`: a product `±1·dₐ` is `±dₐ`
+/// exactly, a product `0·dₐ` is `±0` and changes no sum that starts from `+0`, and for
+/// `i ∈ {6, 7}` the `±d₁` term simply moves to the first place.
+#[inline(always)]
+fn grad_dot2<R: Real>(h: R::U, d: [R; 2]) -> R {
+    let sign = R::U::splat(0x8000_0000);
+    // i ≥ 6: the top two bits of h set; i < 4: the top bit clear.
+    let top2 = R::U::splat(0xc000_0000);
+    let first = R::select((h & top2).eq(top2), d[1], d[0]);
+    let second = R::select((h & sign).eq(R::U::splat(0)), d[1], R::zero());
+    let first = R::from_bits(first.to_bits() ^ ((h << 2) & sign));
+    let second = R::from_bits(second.to_bits() ^ ((h << 1) & sign));
+    (R::zero() + first) + second
 }
 
 /// 3D gradients: the 12 cube edges (entries 12..16 unused).
@@ -272,27 +292,29 @@ impl Simplex {
     #[inline(always)]
     fn wrap_corner<U: Uint, const D: usize>(&self, n: [U; D]) -> [U; D] {
         let mut sum = n[0];
-        for v in n.iter().skip(1) {
-            sum = sum.wadd(*v);
-        }
+        axes!(a < D, {
+            if a > 0 {
+                sum = sum.wadd(n[a]);
+            }
+        });
         // w = 6·v = 6n − Σn, reduced modulo 6P on the periodic axes.
         let mut w = [U::splat(0); D];
         let mut wsum = U::splat(0);
-        for a in 0..D {
+        axes!(a < D, {
             let x = n[a].wmul(U::splat(6)).wsub(sum);
             w[a] = match self.period[a] {
                 0 => x,
                 p => crate::tiling::rem_lanes(x, 6 * p),
             };
             wsum = wsum.wadd(w[a]);
-        }
+        });
         // n' = (3w + Σw)/18: exact division by 9 (multiply by 9⁻¹), then a sign-keeping
         // halving of the even quotient.
         let mut out = [U::splat(0); D];
-        for a in 0..D {
+        axes!(a < D, {
             let y = w[a].wmul(U::splat(3)).wadd(wsum).wmul(U::splat(INV9));
             out[a] = (y >> 1) | (y & U::splat(0x8000_0000));
-        }
+        });
         out
     }
     /// Scales the domain.
@@ -362,78 +384,86 @@ impl Simplex {
         p: [R; D],
     ) -> (R, [R; D]) {
         let mut p = p;
+        // Axes are stepped through with `axes!` (written out), not a loop, and the corner
+        // loop holds a `black_box(())`: see `axes!` (macros.rs) for what LLVM's loop
+        // vectoriser does to such loops otherwise.
         if PER {
-            for a in 0..D {
-                p[a] = Self::reduce(p[a], self.period[a]);
-            }
+            axes!(a < D, p[a] = Self::reduce(p[a], self.period[a]));
         }
         let (fs, gs) = SKEW[D - 2];
         let mut sum = R::zero();
-        for a in 0..D {
-            sum = sum + p[a];
-        }
+        axes!(a < D, sum = sum + p[a]);
         let s = sum * R::splat(fs);
         let mut cell = [R::U::splat(0); D];
         let mut fl = [R::zero(); D];
         let mut isum = R::zero();
-        for a in 0..D {
+        axes!(a < D, {
             let q = p[a] + s;
             fl[a] = q.floor();
             cell[a] = q.floor_to_u();
             isum = isum + fl[a];
-        }
+        });
         let t = isum * R::splat(gs);
         let mut x0 = [R::zero(); D];
-        for a in 0..D {
+        axes!(a < D, {
             // In a simplex cell x0ₐ ∈ [−G(n−1), 1]: the clamp changes no in-range value and keeps
             // NaN, ±∞ and huge coordinates finite.
             x0[a] = (p[a] - (fl[a] - t)).clamp(-1.0, 1.0);
-        }
+        });
         // Rank of each component among the others (ties to the later axis).
         let mut rank = [R::zero(); D];
-        for a in 0..D {
-            for b in (a + 1)..D {
-                let m = x0[b].lt(x0[a]);
-                rank[a] = rank[a] + R::select(m, R::one(), R::zero());
-                rank[b] = rank[b] + R::select(m, R::zero(), R::one());
-            }
-        }
+        axes!(a < D, {
+            axes!(b < D, {
+                if b > a {
+                    let m = x0[b].lt(x0[a]);
+                    rank[a] = rank[a] + R::select(m, R::one(), R::zero());
+                    rank[b] = rank[b] + R::select(m, R::zero(), R::one());
+                }
+            });
+        });
         let mut value = R::zero();
         let mut grad = [R::zero(); D];
+        let keys = CellKeys::new(self.seed, cell);
         for k in 0..=D {
+            // No loop vectorisation across the corners (see `axes!`): an empty `asm` block.
+            core::hint::black_box(());
             let mut c = cell;
             let mut d = [R::zero(); D];
+            let mut step = [R::lt(R::zero(), R::zero()); D];
             let kg = R::splat(k as f32 * gs);
-            for a in 0..D {
-                let m = R::splat((D - k) as f32).le(rank[a]);
-                c[a] = R::U::select(m, cell[a].wadd(R::U::splat(1)), cell[a]);
-                d[a] = x0[a] - R::select(m, R::one(), R::zero()) + kg;
-            }
+            axes!(a < D, {
+                step[a] = R::splat((D - k) as f32).le(rank[a]);
+                c[a] = R::U::select(step[a], cell[a].wadd(R::U::splat(1)), cell[a]);
+                d[a] = x0[a] - R::select(step[a], R::one(), R::zero()) + kg;
+            });
             let mut r2 = R::zero();
-            for a in 0..D {
-                r2 = r2 + d[a] * d[a];
-            }
+            axes!(a < D, r2 = r2 + d[a] * d[a]);
             let w = (R::splat(R2) - r2).max(R::zero());
             let w2 = w * w;
             let w4 = w2 * w2;
             let h = if PER {
                 lattice(self.seed, self.wrap_corner(c))
             } else {
-                lattice(self.seed, c)
+                keys.lattice(step)
             };
             let mut dot = R::zero();
             let mut g = [R::zero(); D];
-            for a in 0..D {
-                g[a] = Self::grad::<R, D>(h, a);
-                dot = dot + g[a] * d[a];
+            if D == 2 {
+                dot = grad_dot2(h, [d[0], d[1]]);
             }
+            axes!(a < D, {
+                if GRAD || D != 2 {
+                    g[a] = Self::grad::<R, D>(h, a);
+                }
+                if D != 2 {
+                    dot = dot + g[a] * d[a];
+                }
+            });
             value = value + w4 * dot;
             if GRAD {
                 // ∂/∂x [w⁴ (g·d)] = w⁴ g − 8 w³ (g·d) d.
                 let c3 = R::splat(8.0) * w2 * w * dot;
-                for a in 0..D {
-                    grad[a] = grad[a] + w4 * g[a] - c3 * d[a];
-                }
+                axes!(a < D, grad[a] = grad[a] + w4 * g[a] - c3 * d[a]);
             }
         }
         let sc = R::splat(SIMPLEX_SCALE[D - 2]);
@@ -536,6 +566,25 @@ impl GradientKernel for Simplex {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn dot_without_gradient_equals_the_component_form() {
+        let ds = [0.0f32, -0.0, 0.25, -0.375, 1.0, -1.0, 1e-30, -0.7];
+        for i in 0..8u32 {
+            let h = (i << 29) | 0x0abc_def1;
+            for &d0 in &ds {
+                for &d1 in &ds {
+                    let g = [GRAD2[0][i as usize], GRAD2[1][i as usize]];
+                    let reference = (0.0 + g[0] * d0) + g[1] * d1;
+                    assert_eq!(
+                        grad_dot2::<f32>(h, [d0, d1]).to_bits(),
+                        reference.to_bits(),
+                        "index {i}, d = ({d0}, {d1})"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn selected_2d_gradients_equal_the_table() {

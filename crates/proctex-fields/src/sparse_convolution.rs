@@ -203,10 +203,11 @@ pub(crate) fn for_each_impulse<R: Real, const D: usize>(
 ) {
     let mut cell = [R::U::splat(0); D];
     let mut f = [R::zero(); D];
-    for a in 0..D {
+    // Axes written out (`axes!`: a loop over them can be vectorised across the axes).
+    axes!(a < D, {
         cell[a] = p[a].floor_to_u();
         f[a] = p[a] - p[a].floor();
-    }
+    });
     let side = (2 * radius + 1) as usize;
     let total = side.pow(D as u32);
     for idx in 0..total {
@@ -228,10 +229,10 @@ pub(crate) fn for_each_impulse<R: Real, const D: usize>(
                 break;
             }
             let mut delta = [R::zero(); D];
-            for a in 0..D {
+            axes!(a < D, {
                 let r = impulse_word(h, k, a as u32).unit_float();
                 delta[a] = (R::splat(off[a] as f32) + r) - f[a];
-            }
+            });
             visit(active, delta, h, k);
         }
     }

@@ -238,11 +238,12 @@ impl ValueNoise {
         let val = |c: [R::U; D]| value_at::<R, D>(seed, c);
         let mut cell = [R::U::splat(0); D];
         let mut f = [R::zero(); D];
-        for a in 0..D {
+        // Axes written out (`axes!`: a loop over them can be vectorised across the axes).
+        axes!(a < D, {
             cell[a] = p[a].floor_to_u();
             // The clamp changes no in-range value; it keeps NaN, ±∞ and |x| ≥ 2³¹ finite.
             f[a] = (p[a] - p[a].floor()).clamp(0.0, 1.0);
-        }
+        });
         match self.interp.fade() {
             Some(fade) => {
                 let mut coords = [[R::U::splat(0); 2]; D];

@@ -570,14 +570,15 @@ impl Worley {
         // Per axis and offset o ∈ −RAD..=RAD: the hash term `wrap(cell + o)·prime` (XOR is
         // associative, so their XOR with the seed is `hash::lattice` of the cell).
         let mut hp = [[R::U::splat(0); MAX_SIDE]; D];
-        for a in 0..D {
+        // Axes written out (`axes!`: a loop over them can be vectorised across the axes).
+        axes!(a < D, {
             let cell = p[a].floor_to_u();
             f[a] = p[a] - p[a].floor();
             for (k, t) in hp[a].iter_mut().enumerate().take(side) {
                 let c = self.period.step(a, cell, k as i32 - RAD);
                 *t = c.wmul(R::U::splat(AXIS_PRIMES[a]));
             }
-        }
+        });
         let jit = self.jitter;
         let j = R::splat(jit);
         let base = 0.5 - 0.5 * jit;
@@ -590,15 +591,14 @@ impl Worley {
             ($off:expr) => {{
                 let off: [i32; D] = $off;
                 let mut x = R::U::splat(self.seed);
-                for a in 0..D {
-                    x = x ^ hp[a][(off[a] + RAD) as usize];
-                }
+                axes!(a < D, x = x ^ hp[a][(off[a] + RAD) as usize]);
                 let h = mix32(x);
                 let u = point_unit::<R, D>(h);
                 let mut d = [R::zero(); D];
-                for a in 0..D {
-                    d[a] = (R::splat(off[a] as f32 + base) + j * u[a]) - f[a];
-                }
+                axes!(
+                    a < D,
+                    d[a] = (R::splat(off[a] as f32 + base) + j * u[a]) - f[a]
+                );
                 let dist = m.cmp(d);
                 if TRACK {
                     f2 = f2.min(f1.max(dist));
@@ -718,11 +718,11 @@ impl Worley {
         }
         let mut cell = [R::U::splat(0); D];
         let mut f = [R::zero(); D];
-        for a in 0..D {
+        axes!(a < D, {
             let s = q[a] + sum * R::splat(skew);
             cell[a] = s.floor_to_u();
             f[a] = s - s.floor();
-        }
+        });
         let jit = self.jitter;
         let j = R::splat(jit);
         let inf = R::splat(f32::INFINITY);
@@ -831,9 +831,7 @@ impl Worley {
     fn scaled<R: Real, const D: usize>(&self, p: [R; 4]) -> [R; D] {
         let s = R::splat(self.frequency);
         let mut q = [R::zero(); D];
-        for a in 0..D {
-            q[a] = p[a] * s;
-        }
+        axes!(a < D, q[a] = p[a] * s);
         q
     }
 }
