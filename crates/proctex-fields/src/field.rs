@@ -200,8 +200,16 @@ fn run_lanes<L: Real, K: Kernel>(k: &K, p: Points<'_>, out: &mut [f32]) {
     let n = p.len();
     let w = L::LANES;
     assert_eq!(out.len(), n, "output length differs from the point count");
-    let mut i = 0;
-    while i + w <= n {
+    // Exact chunks, zipped: the lengths are checked once for the whole loop instead of
+    // eight bounds checks per vector (two per coordinate slice, read or not).
+    let whole = n - n % w;
+    let chunks = p.x[..whole]
+        .chunks_exact(w)
+        .zip(p.y[..whole].chunks_exact(w))
+        .zip(p.z[..whole].chunks_exact(w))
+        .zip(p.t[..whole].chunks_exact(w))
+        .zip(out[..whole].chunks_exact_mut(w));
+    for ((((x, y), z), t), o) in chunks {
         // An empty `asm` block (`black_box(())`: no instruction, no operand) so that LLVM's
         // loop vectoriser leaves this loop alone: the body is already one vector per
         // operation, and the vectoriser otherwise sometimes "vectorises" the loop over
@@ -209,15 +217,10 @@ fn run_lanes<L: Real, K: Kernel>(k: &K, p: Points<'_>, out: &mut [f32]) {
         // scatters through stack copies of the lanes (see `axes!` for the same effect on
         // the kernels' own loops).
         core::hint::black_box(());
-        let lanes = [
-            L::load(&p.x[i..]),
-            L::load(&p.y[i..]),
-            L::load(&p.z[i..]),
-            L::load(&p.t[i..]),
-        ];
-        k.eval_lanes(lanes).store(&mut out[i..]);
-        i += w;
+        k.eval_lanes([L::load(x), L::load(y), L::load(z), L::load(t)])
+            .store(o);
     }
+    let i = whole;
     if i < n {
         let rest = n - i;
         let pad = |s: &[f32]| L::from_fn(|l| s[i + l.min(rest - 1)]);

@@ -2,8 +2,8 @@
 //!
 //! Lattice noises need a random value per integer lattice point that depends only on the
 //! point and the seed. Instead of a full grid in memory, proctex hashes the coordinates:
-//! each axis is multiplied by its own large odd constant, the products are combined with
-//! the seed by xor, and the result is finalised by `lowbias32` (Chris Wellons, "Prospecting
+//! each axis is multiplied by its own large odd constant, the products are summed (the x
+//! product xor-ed with the seed first; the key function's documentation says why not a xor of all), and the result is finalised by `lowbias32` (Chris Wellons, "Prospecting
 //! for hash functions", 2018: `x ^= x >> 16; x *= 0x7feb352d; x ^= x >> 15; x *= 0x846ca68b;
 //! x ^= x >> 16`, a bijection of `u32` with low avalanche bias). The classic permutation-table
 //! scheme of the seed is provided by the white-noise module; both are deterministic.
@@ -32,23 +32,38 @@ pub fn lattice<U: Uint, const D: usize>(seed: u32, coords: [U; D]) -> U {
     mix32(key(seed, coords))
 }
 
-/// The unmixed key of [`lattice`] and [`multiplicative`]: `seed ⊕ c₀·p₀ ⊕ c₁·p₁ ⊕ …`.
+/// The unmixed key of [`lattice`] and [`multiplicative`]:
+/// `k = (seed ⊕ c₀·p₀) + c₁·p₁ + c₂·p₂ + …` (mod 2³²).
+///
+/// The products are summed, not xor-ed: the xor of two's-complement products is symmetric
+/// under negation, `(−a) ⊕ (−b) = a ⊕ b` whenever `a` and `b` have the same number of
+/// trailing zeros (`−a = ¬(a − 1)`: the bits above the lowest set bit are inverted, the
+/// rest kept), so with `k = seed ⊕ c₀p₀ ⊕ c₁p₁` the cells `c` and `−c` share their key for
+/// a third of all cells (10 922 pairs among the 65 536 cells of `[−128, 128)²`; in 3D the
+/// same holds for the sign flips of any two axes) — the noise then repeats, point-mirrored
+/// through the origin, on those cells. A sum has no such symmetry (its collisions are those
+/// of a random function; tested). The seed enters by xor on the x product, not as a
+/// summand, so that seeds are not translates of each other (with `seed + Σ`, seed
+/// `s + p₀` would be seed `s` moved by one cell).
 #[inline(always)]
-fn key<U: Uint, const D: usize>(seed: u32, coords: [U; D]) -> U {
-    let mut h = U::splat(seed);
-    axes!(a < D, h = h ^ coords[a].wmul(U::splat(AXIS_PRIMES[a])));
+pub(crate) fn key<U: Uint, const D: usize>(seed: u32, coords: [U; D]) -> U {
+    let mut h = coords[0].wmul(U::splat(AXIS_PRIMES[0])) ^ U::splat(seed);
+    axes!(a < D, {
+        if a > 0 {
+            h = h.wadd(coords[a].wmul(U::splat(AXIS_PRIMES[a])));
+        }
+    });
     h
 }
 
 /// [`lattice`] at the corners `cell + δ`, `δ ∈ {0, 1}ᴰ`, of one cell, with the key's
-/// products computed once per cell: `(cₐ + 1)·pₐ = cₐ·pₐ + pₐ` in wrapping arithmetic, so a
+/// terms computed once per cell: `(cₐ + 1)·pₐ = cₐ·pₐ + pₐ` in wrapping arithmetic, so a
 /// corner costs D selects instead of D multiplies, and gives the same bits as [`lattice`].
 #[derive(Clone, Copy, Debug)]
 pub struct CellKeys<U, const D: usize> {
-    seed: U,
-    /// `cₐ·pₐ`.
+    /// The key terms at `cₐ`: `cₐ·pₐ` (x: `seed ⊕ c₀·p₀`, as in the key of [`lattice`]).
     down: [U; D],
-    /// `(cₐ + 1)·pₐ`.
+    /// The key terms at `cₐ + 1`.
     up: [U; D],
 }
 
@@ -63,19 +78,23 @@ impl<U: Uint, const D: usize> CellKeys<U, D> {
             let p = U::splat(AXIS_PRIMES[a]);
             down[a] = cell[a].wmul(p);
             up[a] = down[a].wadd(p);
+            if a == 0 {
+                down[a] = down[a] ^ U::splat(seed);
+                up[a] = up[a] ^ U::splat(seed);
+            }
         });
-        CellKeys {
-            seed: U::splat(seed),
-            down,
-            up,
-        }
+        CellKeys { down, up }
     }
     /// [`lattice`] of the corner that is one step up along the axes where `step[a]` is set.
     #[inline(always)]
     #[must_use]
     pub fn lattice(&self, step: [U::M; D]) -> U {
-        let mut h = self.seed;
-        axes!(a < D, h = h ^ U::select(step[a], self.up[a], self.down[a]));
+        let mut h = U::select(step[0], self.up[0], self.down[0]);
+        axes!(a < D, {
+            if a > 0 {
+                h = h.wadd(U::select(step[a], self.up[a], self.down[a]));
+            }
+        });
         mix32(h)
     }
 }
@@ -85,7 +104,7 @@ impl<U: Uint, const D: usize> CellKeys<U, D> {
 pub const MULT_HASH: u32 = 0x27d4_eb2d;
 
 /// A cheap lattice hash whose **high bits** are well mixed: the key
-/// `k = seed ⊕ c₀·p₀ ⊕ c₁·p₁ ⊕ …` (the [`AXIS_PRIMES`] `pₐ`, as in [`lattice`]) is folded
+/// `k = (seed ⊕ c₀·p₀) + c₁·p₁ + …` (the [`AXIS_PRIMES`] `pₐ`, as in [`lattice`]) is folded
 /// once, `k ⊕ (k >> 16)`, and multiplied by `K =` [`MULT_HASH`] mod 2³² — multiplicative
 /// hashing (Knuth, *The Art of Computer Programming* vol. 3, §6.4: the top bits of an odd
 /// multiple depend on every bit of the key), close to the hash FastNoise Lite uses for its
@@ -97,8 +116,15 @@ pub const MULT_HASH: u32 = 0x27d4_eb2d;
 #[inline(always)]
 #[must_use]
 pub fn multiplicative<U: Uint, const D: usize>(seed: u32, coords: [U; D]) -> U {
-    let h = key(seed, coords);
-    (h ^ (h >> 16)).wmul(U::splat(MULT_HASH))
+    multiplicative_key(key(seed, coords))
+}
+
+/// [`multiplicative`] from its key `k` (for callers that build the key from shared
+/// per-axis products): `(k ⊕ (k >> 16))·K`.
+#[inline(always)]
+#[must_use]
+pub fn multiplicative_key<U: Uint>(k: U) -> U {
+    (k ^ (k >> 16)).wmul(U::splat(MULT_HASH))
 }
 
 /// 64-bit `splitmix64` step (Steele, Lea and Flood 2014), used to derive seeds.
@@ -242,6 +268,40 @@ mod tests {
                 .filter(|&i| lattice::<u32, 1>(1, [i]) >> bit & 1 == 1)
                 .count();
             assert!((ones as i64 - 32768).abs() < 640, "bit {bit}: {ones}");
+        }
+    }
+
+    #[test]
+    fn lattice_keys_collide_only_as_often_as_random_ones() {
+        // `lattice` and `multiplicative` are bijections of the key, so equal hashes are
+        // equal keys. A random 32-bit function over n = 65 536 cells has about
+        // n²/2³³ = 0.5 colliding pairs (Poisson: more than 5 has probability 1.4e-5).
+        // The former xor key `seed ⊕ c₀p₀ ⊕ c₁p₁` gave 10 922 pairs on [−128, 128)²,
+        // every one a point pair c, −c.
+        let dupes = |v: &mut Vec<u32>| {
+            v.sort_unstable();
+            v.windows(2).filter(|w| w[0] == w[1]).count()
+        };
+        for seed in [0, 1, 7, 0x8000_0005] {
+            let mut v2: Vec<u32> = (-128..128)
+                .flat_map(|y| (-128..128).map(move |x| lattice::<u32, 2>(seed, [x as u32, y as u32])))
+                .collect();
+            let mut v3: Vec<u32> = (-20..20)
+                .flat_map(|z| {
+                    (-20..20).flat_map(move |y| {
+                        (-20..20).map(move |x| {
+                            multiplicative::<u32, 3>(seed, [x as u32, y as u32, z as u32])
+                        })
+                    })
+                })
+                .collect();
+            assert!(dupes(&mut v2) <= 5, "seed {seed}: 2D {}", dupes(&mut v2));
+            assert!(dupes(&mut v3) <= 5, "seed {seed}: 3D {}", dupes(&mut v3));
+            // The mirrored pairs of the xor key: c and −c with odd coordinates.
+            for c in [[1i32, 1], [3, -5], [-7, 9], [127, 33]] {
+                let h = |c: [i32; 2]| lattice::<u32, 2>(seed, [c[0] as u32, c[1] as u32]);
+                assert_ne!(h(c), h([-c[0], -c[1]]), "seed {seed}, cell {c:?}");
+            }
         }
     }
 }

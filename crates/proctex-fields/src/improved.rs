@@ -30,6 +30,15 @@
 //!   zero component and ±1 in the other three (the 4D set of S. Gustavson, "Simplex noise
 //!   demystified", 2005), selected by `h & 31`.
 //!
+//! - hashed 2D ([`PermutationSource::Hashed`]): the 8 gradients `S·(±1, ±c)`,
+//!   `S·(±c, ±1)` with `c = √2 − 1` (the directions 22.5° + k·45°, the 2D set of
+//!   FastNoise2) and `S = √(11/8 / (1 + c²)) ≈ 1.0833`, chosen by the top 3 bits of the
+//!   hash instead of a table (8 vector instructions per corner against 14 for the
+//!   slice's 16). Their
+//!   mean squared length `tr M = S²(1 + c²)` equals the slice's `11/8`, so the variance is
+//!   the same; `M` is isotropic (`M = (11/16)·I`) where the slice's is not; bound
+//!   `S(1 + c) ≈ 1.53`.
+//!
 //! Without the reference permutation a per-seed permutation is used (a Fisher–Yates shuffle
 //! driven by [`SplitMix`]). The noise is 0 at every lattice point (all offsets vanish at the
 //! own corner and all other weights are 0) and has period 256 on every axis; [`Period`]
@@ -113,9 +122,11 @@ pub enum PermutationSource {
     /// No permutation: each corner's gradient index is the top 4 bits (4D: 5) of the
     /// multiplicative hash [`crate::hash::multiplicative`] of its cell coordinates under the
     /// seed (the FastNoise-style integer hash: one multiply per corner), and in 2D and 3D
-    /// the gradient is chosen by bit operations instead of a table. Same gradient set, fade
-    /// and blend; no lookup at all on the 2D/3D value path, and no inherent period (2³²
-    /// cells).
+    /// the gradient is chosen by bit operations instead of a table. Same fade and blend,
+    /// and in 1D, 3D and 4D the same gradient set; 2D takes its gradient from 8 evenly
+    /// spaced directions (22.5° + k·45°, top 3 bits of the hash), scaled so that the
+    /// variance is that of the permutation forms (see the module documentation). No lookup
+    /// at all on the 2D/3D value path, and no inherent period (2³² cells).
     Hashed,
 }
 
@@ -201,6 +212,61 @@ fn grad_dot<R: Real, const D: usize>(h: R::U, o: [R; D]) -> R {
     let first = R::select((h & R::U::splat(1)).eq(zero), first, -first);
     let second = R::select((h & R::U::splat(2)).eq(zero), second, -second);
     (R::zero() + first) + second
+}
+
+/// `c = √2 − 1 = tan 22.5°`: the short component of the hashed 2D gradients ([`octo_dot`]).
+const OCTO_C: f32 = core::f32::consts::SQRT_2 - 1.0;
+/// The scale of the hashed 2D gradients: `S = √(tr M₀ / (1 + c²))`, with `tr M₀ = 11/8`
+/// the mean squared length of the reference slice's 16 gradients, so that the hashed 2D
+/// noise has the variance of the permutation forms (the variance is proportional to
+/// `tr M = E|g|²`; see the module documentation). `S ≈ 1.083 345`.
+const OCTO_SCALE: f32 = 1.083_344_8;
+
+/// `g(h)·o / S` for the hashed 2D gradients, the 8 directions `22.5° + k·45°` (lengths
+/// `S·√(1 + c²)`, [`OCTO_C`], [`OCTO_SCALE`]): `g/S = ±(eᵢ ± c·eⱼ)`. Bit 30 of the hash
+/// picks the unit axis `i` (x when clear), bit 29 the sign of `c`, bit 31 the sign of the
+/// whole: `±(oᵢ ± c·oⱼ)`. (The set of FastNoise2's 2D Perlin noise; 8 evenly spaced
+/// directions have an isotropic `M`, where the reference slice's 16 mix axis and diagonal
+/// directions.)
+///
+/// Written for the instructions it becomes (8 per corner at the AVX-512 level against
+/// [`grad_dot`]'s 14): the two bit tests select floats (a test and a blend each; LLVM
+/// turns a bit-tested select of *integers* into shift-and-mask arithmetic, and a shifted
+/// bit of a product into a second multiply, see [`grad_dot`]), and the last sign goes
+/// into the sign bit of the result by an `and` and an `xor` of bit 31, no shift. Negation
+/// is exact, so `±(a + c·b)` has the bits of `(±a) + (±c)·b`.
+#[inline(always)]
+fn octo_dot<R: Real>(h: R::U, o0: R, o1: R) -> R {
+    let zero = R::U::splat(0);
+    let x_unit = (h & R::U::splat(1 << 30)).eq(zero);
+    let a = R::select(x_unit, o0, o1);
+    let b = R::select(x_unit, o1, o0);
+    let c = R::select(
+        (h & R::U::splat(1 << 29)).eq(zero),
+        R::splat(OCTO_C),
+        R::splat(-OCTO_C),
+    );
+    let r = a + c * b;
+    R::from_bits(r.to_bits() ^ (h & R::U::splat(0x8000_0000)))
+}
+
+/// The gradient `g(h)/S` of [`octo_dot`] as a vector.
+#[inline(always)]
+fn octo_grad<R: Real>(h: R::U) -> [R; 2] {
+    let zero = R::U::splat(0);
+    let sign = h & R::U::splat(0x8000_0000);
+    let x_unit = (h & R::U::splat(1 << 30)).eq(zero);
+    let c = R::select(
+        (h & R::U::splat(1 << 29)).eq(zero),
+        R::splat(OCTO_C),
+        R::splat(-OCTO_C),
+    );
+    let unit = R::from_bits(R::one().to_bits() ^ sign);
+    let short = R::from_bits(c.to_bits() ^ sign);
+    [
+        R::select(x_unit, unit, short),
+        R::select(x_unit, short, unit),
+    ]
 }
 
 /// Improved Perlin noise in 1 to 4 dimensions. See the [module documentation](self).
@@ -372,8 +438,19 @@ impl ImprovedPerlin {
                 o[a] = if up { f[a] - R::one() } else { f[a] };
                 c[a] = cell[a][usize::from(up)];
             });
+            if HASHED && D == 2 {
+                // The 8 hashed 2D gradients, from the top 3 bits of the hash.
+                let h = multiplicative(self.seed, c);
+                val[corner] = octo_dot(h, o[0], o[D - 1]);
+                if GRAD {
+                    let g = octo_grad::<R>(h);
+                    grad[corner][0] = g[0];
+                    grad[corner][D - 1] = g[1];
+                }
+                continue;
+            }
             if HASHED {
-                // Top bits of the hash: 16 gradients (1D–3D) or 32 (4D).
+                // Top bits of the hash: 16 gradients (1D, 3D) or 32 (4D).
                 h = multiplicative(self.seed, c) >> if D == 4 { 27 } else { 28 };
             }
             if D == 2 || D == 3 {
@@ -410,6 +487,12 @@ impl ImprovedPerlin {
                 }
             }
         });
+        if HASHED && D == 2 {
+            val[0] = val[0] * R::splat(OCTO_SCALE);
+            if GRAD {
+                axes!(a < D, grad[0][a] = grad[0][a] * R::splat(OCTO_SCALE));
+            }
+        }
         (val[0], grad[0])
     }
 

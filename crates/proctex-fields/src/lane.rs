@@ -547,9 +547,11 @@ impl Real for $F {
     }
     #[inline(always)]
     fn select(m: $M, a: Self, b: Self) -> Self {
-        $F(gen_array(|i| {
-            f32::from_bits((a.0[i].to_bits() & m.0[i]) | (b.0[i].to_bits() & !m.0[i]))
-        }))
+        // A per-lane choice, not the bitwise blend `(a & m) | (b & !m)` (the same bits for
+        // masks of all ones or zeros): LLVM keeps the choice a masked blend, where it
+        // rewrites a blend whose mask is a bit test into shift-and-subtract arithmetic
+        // (five instructions instead of a test and a blend).
+        $F(gen_array(|i| if m.0[i] != 0 { a.0[i] } else { b.0[i] }))
     }
     #[inline(always)]
     fn gather(table: &[f32], idx: $U) -> Self {
@@ -626,7 +628,8 @@ impl Uint for $U {
     }
     #[inline(always)]
     fn select(m: $M, a: Self, b: Self) -> Self {
-        $U(gen_array(|i| (a.0[i] & m.0[i]) | (b.0[i] & !m.0[i])))
+        // Per lane, as `Real::select` above.
+        $U(gen_array(|i| if m.0[i] != 0 { a.0[i] } else { b.0[i] }))
     }
 }
 

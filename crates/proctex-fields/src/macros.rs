@@ -49,8 +49,8 @@ macro_rules! written_out {
         $(
             if $i < $n {
                 // A copy for an index past `$n` is dead code; its constant indices into
-                // arrays of `$n` elements would trip the lint.
-                #[allow(unconditional_panic)]
+                // arrays of `$n` elements (or `$n − 1 − index`) would trip the lints.
+                #[allow(unconditional_panic, arithmetic_overflow)]
                 {
                     let $a: usize = $i;
                     $body;

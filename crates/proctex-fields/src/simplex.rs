@@ -140,7 +140,11 @@ fn unit_sign<R: Real>(i: R::U, bit: u32) -> R {
 
 /// `GRAD2[·][h >> 29] · d` without forming the gradient: the first term is `d₀` for
 /// `i = h >> 29 < 6`, else `d₁`, signed by bit 0 of `i`; the second is `d₁` for `i < 4`,
-/// else `+0`, signed by bit 1; the sign flips are xors of hash bits into the sign bits.
+/// else `+0`, signed by bit 1. The sign flips are float selects on bits 29 and 30 of `h`,
+/// not those bits shifted into the sign bit: `mix32` ends in a multiply (its last
+/// xorshift drops out of `(y ⊕ y>>16) << 2 = y << 2` under the mask), and LLVM turns a
+/// shifted product into a second multiply (two extra `vpmulld` per corner; see
+/// `improved::grad_dot`). Negation flips the sign bit, so the bits are those of the xor.
 ///
 /// Summed as `(0 + first) + second`, the same bits as the component form
 /// `(0 + g₀d₀) + g₁d₁` with `gₐ ∈ {0, ±1}` and finite `d`: a product `±1·dₐ` is `±dₐ`
@@ -153,8 +157,9 @@ fn grad_dot2<R: Real>(h: R::U, d: [R; 2]) -> R {
     let top2 = R::U::splat(0xc000_0000);
     let first = R::select((h & top2).eq(top2), d[1], d[0]);
     let second = R::select((h & sign).eq(R::U::splat(0)), d[1], R::zero());
-    let first = R::from_bits(first.to_bits() ^ ((h << 2) & sign));
-    let second = R::from_bits(second.to_bits() ^ ((h << 1) & sign));
+    let zero = R::U::splat(0);
+    let first = R::select((h & R::U::splat(1 << 29)).eq(zero), first, -first);
+    let second = R::select((h & R::U::splat(1 << 30)).eq(zero), second, -second);
     (R::zero() + first) + second
 }
 
@@ -424,9 +429,10 @@ impl Simplex {
         let mut value = R::zero();
         let mut grad = [R::zero(); D];
         let keys = CellKeys::new(self.seed, cell);
-        for k in 0..=D {
-            // No loop vectorisation across the corners (see `axes!`): an empty `asm` block.
-            core::hint::black_box(());
+        // The D + 1 corners written out (`k` a constant in each copy): as a loop (with a
+        // `black_box(())` against the loop vectoriser, see `axes!`) LLVM kept it rolled,
+        // with `k` converted to float and the step masks recomputed at run time.
+        written_out!(k < D + 1, [0 1 2 3 4], {
             let mut c = cell;
             let mut d = [R::zero(); D];
             let mut step = [R::lt(R::zero(), R::zero()); D];
@@ -465,7 +471,7 @@ impl Simplex {
                 let c3 = R::splat(8.0) * w2 * w * dot;
                 axes!(a < D, grad[a] = grad[a] + w4 * g[a] - c3 * d[a]);
             }
-        }
+        });
         let sc = R::splat(SIMPLEX_SCALE[D - 2]);
         if GRAD {
             for g in &mut grad {

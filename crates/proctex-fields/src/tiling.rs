@@ -40,6 +40,7 @@ impl Period {
     pub const NONE: Period = Period([0; 4]);
 
     /// True when at least one axis is periodic.
+    #[inline]
     #[must_use]
     pub fn is_periodic(&self) -> bool {
         self.0.iter().any(|&p| p != 0)

@@ -18,8 +18,9 @@
 //!
 //! # Feature points ([`FeaturePoints`])
 //! - **Cubic** (default): one point per unit cell `c`, at `c + ½ + j·(u − ½)` with `u`
-//!   uniform in the cell (hashed from `c`; 16 bits per axis in 2D, 3D's third axis from a
-//!   second hash) and jitter `j ∈ [0, 1]`. `j = 1` is a uniform point per cell (a *jittered
+//!   uniform in the cell (from the multiplicative hash [`crate::hash::multiplicative`] of
+//!   `c`, one multiply per cell: 16 bits per axis in 2D, 3D's third axis from a second
+//!   hash) and jitter `j ∈ [0, 1]`. `j = 1` is a uniform point per cell (a *jittered
 //!   grid*: one point per cell, density 1, more regular than Poisson); `j = 0` is the
 //!   square/cubic lattice of cell centres.
 //! - **Tetrahedral**: the simplex-lattice cells. Space is skewed by `F = (√(D+1) − 1)/D`
@@ -129,7 +130,7 @@
 //! ```
 
 use crate::field::{Kernel, KernelVisitor, LanesAt};
-use crate::hash::{lattice, mix32, AXIS_PRIMES};
+use crate::hash::{lattice, mix32, multiplicative_key, AXIS_PRIMES};
 use crate::lane::{Mask, Real, Uint};
 use crate::sparse_convolution::{
     check_range, for_each_impulse, impulse_word, stream, PoissonCdf, RangeError,
@@ -310,19 +311,36 @@ const POISSON_SALT: u32 = 0x0b0a_55c3;
 /// Stream word of a Poisson impulse that names it (for cell values).
 const ID_WORD: u32 = 7;
 
-/// `D` uniforms in `[0, 1)` from one feature-point hash (16 bits per axis for two axes; the
-/// third from a second hash).
+/// Scale of [`point_raw`]'s integers per axis (`u = raw·scale`).
+const RAW_SCALE: [f32; 3] = [1.0 / 65_536.0, 1.0 / 65_536.0, 1.0 / 16_777_216.0];
+/// The largest integer [`point_raw`] gives per axis.
+const RAW_MAX: [f32; 3] = [65_535.0, 65_535.0, 16_777_215.0];
+
+/// The integers behind [`point_unit`]: `u₀·2¹⁶` from the top 16 bits of one feature-point
+/// hash, `u₁·2¹⁶` from its low 16 bits xor-ed with the top 16 (the low bits of a
+/// multiplicative hash are weak alone; `(hₕ, hₗ) ↦ (hₕ, hₗ ⊕ hₕ)` is a bijection, so a
+/// uniform 32-bit hash still gives independent uniform `u₀, u₁`), and `u₂·2²⁴` from the top
+/// 24 bits of a second hash.
 #[inline(always)]
-fn point_unit<R: Real, const D: usize>(h: R::U) -> [R; D] {
-    let k = R::splat(1.0 / 65_536.0);
+fn point_raw<R: Real, const D: usize>(h: R::U) -> [R; D] {
     let mut u = [R::zero(); D];
-    u[0] = (h >> 16).to_real_signed() * k;
+    let high = h >> 16;
+    u[0] = high.to_real_signed();
     if D > 1 {
-        u[1] = (h & R::U::splat(0xffff)).to_real_signed() * k;
+        u[1] = ((h ^ high) & R::U::splat(0xffff)).to_real_signed();
     }
     if D > 2 {
-        u[2] = mix32(h ^ R::U::splat(0x68e3_1da4)).unit_float();
+        u[2] = (mix32(h ^ R::U::splat(0x68e3_1da4)) >> 8).to_real_signed();
     }
+    u
+}
+
+/// `D` uniforms in `[0, 1)` from one feature-point hash: [`point_raw`] times
+/// [`RAW_SCALE`].
+#[inline(always)]
+fn point_unit<R: Real, const D: usize>(h: R::U) -> [R; D] {
+    let mut u = point_raw::<R, D>(h);
+    axes!(a < D, u[a] = u[a] * R::splat(RAW_SCALE[a]));
     u
 }
 
@@ -567,21 +585,59 @@ impl Worley {
         const MAX_SIDE: usize = 5;
         let side = (2 * RAD + 1) as usize;
         let mut f = [R::zero(); D];
-        // Per axis and offset o ∈ −RAD..=RAD: the hash term `wrap(cell + o)·prime` (XOR is
-        // associative, so their XOR with the seed is `hash::lattice` of the cell).
+        // Per axis and offset o ∈ −RAD..=RAD: the key term `wrap(cell + o)·pₐ` (x: xor-ed
+        // with the seed), whose sum over the axes is the key of `hash::multiplicative`.
         let mut hp = [[R::U::splat(0); MAX_SIDE]; D];
+        let mut cell = [R::U::splat(0); D];
         // Axes written out (`axes!`: a loop over them can be vectorised across the axes).
         axes!(a < D, {
-            let cell = p[a].floor_to_u();
+            cell[a] = p[a].floor_to_u();
             f[a] = p[a] - p[a].floor();
-            for (k, t) in hp[a].iter_mut().enumerate().take(side) {
-                let c = self.period.step(a, cell, k as i32 - RAD);
-                *t = c.wmul(R::U::splat(AXIS_PRIMES[a]));
+        });
+        // The products for the offsets `lo..=hi`. Without a period `(c + o)·p = c·p + o·p`
+        // (mod 2³²): one multiply per axis. The periodic test is one branch per block,
+        // taken before the visits, so no lane value is live across the out-of-line
+        // wrap (which would spill every register to the stack).
+        macro_rules! products {
+            ($lo:expr, $hi:expr) => {{
+                let seed = R::U::splat(self.seed);
+                if self.period.is_periodic() {
+                    axes!(a < D, {
+                        for o in $lo..=$hi {
+                            let t = self
+                                .period
+                                .step(a, cell[a], o)
+                                .wmul(R::U::splat(AXIS_PRIMES[a]));
+                            hp[a][(o + RAD) as usize] = if a == 0 { t ^ seed } else { t };
+                        }
+                    });
+                } else {
+                    axes!(a < D, {
+                        let base = cell[a].wmul(R::U::splat(AXIS_PRIMES[a]));
+                        for o in $lo..=$hi {
+                            let step = (o as u32).wrapping_mul(AXIS_PRIMES[a]);
+                            let t = base.wadd(R::U::splat(step));
+                            hp[a][(o + RAD) as usize] = if a == 0 { t ^ seed } else { t };
+                        }
+                    });
+                }
+            }};
+        }
+        // The 3ᴰ core first; the outer ring's products only when it is visited.
+        products!(-1, 1);
+        let jit = self.jitter;
+        let base = 0.5 - 0.5 * jit;
+        // dₐ = jsₐ·rawₐ + relₐ[o]: the point's raw offset (`point_raw`) scaled by
+        // `j·2⁻¹⁶` (3D's third axis `j·2⁻²⁴`; a power-of-two scaling of `j`, exact) plus
+        // `(o + base) − fₐ`, shared by the cells of one offset.
+        let mut js = [R::zero(); D];
+        let mut rel = [[R::zero(); MAX_SIDE]; D];
+        axes!(a < D, {
+            js[a] = R::splat(jit * RAW_SCALE[a]);
+            for o in -RAD..=RAD {
+                rel[a][(o + RAD) as usize] = R::splat(o as f32 + base) - f[a];
             }
         });
-        let jit = self.jitter;
-        let j = R::splat(jit);
-        let base = 0.5 - 0.5 * jit;
         let init = R::splat(m.cmp_of(RAD as f32 + base));
         let mut f1 = init;
         let mut f2 = init;
@@ -590,14 +646,18 @@ impl Worley {
         macro_rules! visit {
             ($off:expr) => {{
                 let off: [i32; D] = $off;
-                let mut x = R::U::splat(self.seed);
-                axes!(a < D, x = x ^ hp[a][(off[a] + RAD) as usize]);
-                let h = mix32(x);
-                let u = point_unit::<R, D>(h);
+                let mut x = hp[0][(off[0] + RAD) as usize];
+                axes!(a < D, {
+                    if a > 0 {
+                        x = x.wadd(hp[a][(off[a] + RAD) as usize]);
+                    }
+                });
+                let h = multiplicative_key(x);
+                let u = point_raw::<R, D>(h);
                 let mut d = [R::zero(); D];
                 axes!(
                     a < D,
-                    d[a] = (R::splat(off[a] as f32 + base) + j * u[a]) - f[a]
+                    d[a] = js[a] * u[a] + rel[a][(off[a] + RAD) as usize]
                 );
                 let dist = m.cmp(d);
                 if TRACK {
@@ -622,18 +682,21 @@ impl Worley {
         if RAD < 2 {
             return self.finish(m, f1, f2, h1, 1.0);
         }
-        // Lower bounds of |dₐ| for a point of the cell at offset o: o > 0: (o + base) − f;
-        // o < 0: f − ((o + base) + j). Rounding is monotone, so each bound is at most the
-        // |dₐ| the visit computes, and the compare space is monotone in every |dₐ|.
+        // Lower bounds of |dₐ| for a point of the cell at offset o, from the visit's own
+        // rounded operations `dₐ = jsₐ·raw + relₐ[o]`, which are monotone in `raw ∈ [0,
+        // RAW_MAX]`: o > 0: dₐ ≥ relₐ[o] (the value at raw = 0); o < 0: dₐ ≤ its value at
+        // RAW_MAX, so |dₐ| ≥ −that. The compare space is monotone in every |dₐ|.
         let mut low = [[R::zero(); MAX_SIDE]; D];
         if ADAPT {
             for a in 0..D {
                 for (k, l) in low[a].iter_mut().enumerate().take(side) {
                     let o = k as i32 - RAD;
-                    let c = R::splat(o as f32 + base);
+                    let r = rel[a][k];
                     *l = match o.cmp(&0) {
-                        core::cmp::Ordering::Greater => (c - f[a]).max(R::zero()),
-                        core::cmp::Ordering::Less => (f[a] - (c + j)).max(R::zero()),
+                        core::cmp::Ordering::Greater => r.max(R::zero()),
+                        core::cmp::Ordering::Less => {
+                            (-(js[a] * R::splat(RAW_MAX[a]) + r)).max(R::zero())
+                        }
                         core::cmp::Ordering::Equal => R::zero(),
                     };
                 }
@@ -648,6 +711,8 @@ impl Worley {
                 return self.finish(m, f1, f2, h1, 1.0);
             }
         }
+        products!(-RAD, -RAD);
+        products!(RAD, RAD);
         for idx in 0..side.pow(D as u32) {
             let off = offsets(idx, side, RAD);
             if off.iter().all(|o| o.abs() <= 1) {
@@ -885,6 +950,7 @@ impl Kernel for Worley {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::hash::multiplicative;
     use crate::field::{Field, PointBuf};
 
     fn points(n: usize) -> PointBuf {
@@ -1221,6 +1287,47 @@ mod tests {
                 }
                 let n = seen.len();
                 assert!((50..=200).contains(&n), "{pts:?} {dims}D: {n} cells");
+            }
+        }
+    }
+
+    /// Chi-square statistic of `counts` against a uniform expectation.
+    fn chi2(counts: &[u32]) -> f64 {
+        let n: u32 = counts.iter().sum();
+        let e = f64::from(n) / counts.len() as f64;
+        counts.iter().map(|&c| (f64::from(c) - e).powi(2) / e).sum()
+    }
+
+    #[test]
+    fn cubic_feature_points_are_uniform_and_independent_between_neighbours() {
+        // The cubic mode's point of cell c is `point_unit` of the multiplicative hash of
+        // its key (as `cubic` builds it). Over 256² cells, with u quantised to 16 levels:
+        // the joint (u₀, u₁) of a cell and the pairs (u₀ of c, u₀ of c + x), (u₁ of c, u₁ of
+        // c + y), (u₀ of c, u₁ of c + x + y), (u₁ of c, u₀ of c + y) are uniform over 256
+        // bins (χ², 255 dof: mean 255, sd ≈ 22.6; bound 390 ≈ 6 sd).
+        for seed in [0u32, 1, 7, 99, 12345, 0x8000_0005] {
+            let unit = |x: i32, y: i32| {
+                let u = point_unit::<f32, 2>(multiplicative(seed, [x as u32, y as u32]));
+                [(u[0] * 16.0) as usize, (u[1] * 16.0) as usize]
+            };
+            let mut bins = [[0u32; 256]; 5];
+            for y in -128..128 {
+                for x in -128..128 {
+                    let u = unit(x, y);
+                    let pairs = [
+                        (u[0], u[1]),
+                        (u[0], unit(x + 1, y)[0]),
+                        (u[1], unit(x, y + 1)[1]),
+                        (u[0], unit(x + 1, y + 1)[1]),
+                        (u[1], unit(x, y + 1)[0]),
+                    ];
+                    for (b, (p, q)) in bins.iter_mut().zip(pairs) {
+                        b[p * 16 + q] += 1;
+                    }
+                }
+            }
+            for (k, b) in bins.iter().enumerate() {
+                assert!(chi2(b) < 390.0, "seed {seed}, statistic {k}: χ² {}", chi2(b));
             }
         }
     }

@@ -511,13 +511,23 @@ fn all_cases() -> Vec<Case> {
             move |_| Box::new(ImprovedPerlin::reference(d)),
         )
         .unseeded();
+        // The hashed form: the same gradient set except in 2D, whose 8 directions have
+        // the slice's mean squared length (tr M) and hence its variance.
+        let mut h = case(
+            &format!("improved hashed {d}D"),
+            d,
+            n.output_range(),
+            move |s| Box::new(ImprovedPerlin::hashed(s, d)),
+        );
         if d >= 2 {
             let var = gradient_variance(ValueInterp::Quintic, d, 0.0, improved_trace(d));
             c = c.moments(0.0, var);
             r = r.moments(0.0, var);
+            h = h.moments(0.0, var);
         }
         cases.push(c.lattice(|_, _, _| 0.0));
         cases.push(r.lattice(|_, _, _| 0.0));
+        cases.push(h.lattice(|_, _, _| 0.0));
         if d >= 2 {
             let n = Simplex::new(0, d);
             cases.push(
@@ -954,6 +964,11 @@ fn analytic_gradients_match_central_differences() {
             .with_frequency(1.5)
             .with_period([3, 0, 5, 0]);
         report.push((format!("improved {d}D"), gradient_misses("improved", &k, d)));
+        let k = ImprovedPerlin::hashed(2, d).with_frequency(1.5);
+        report.push((
+            format!("improved hashed {d}D"),
+            gradient_misses("improved hashed", &k, d),
+        ));
         if d >= 2 {
             let k = Simplex::new(2, d).with_frequency(1.5);
             report.push((format!("simplex {d}D"), gradient_misses("simplex", &k, d)));
