@@ -1300,34 +1300,41 @@ mod tests {
 
     #[test]
     fn cubic_feature_points_are_uniform_and_independent_between_neighbours() {
-        // The cubic mode's point of cell c is `point_unit` of the multiplicative hash of
-        // its key (as `cubic` builds it). Over 256² cells, with u quantised to 16 levels:
-        // the joint (u₀, u₁) of a cell and the pairs (u₀ of c, u₀ of c + x), (u₁ of c, u₁ of
-        // c + y), (u₀ of c, u₁ of c + x + y), (u₁ of c, u₀ of c + y) are uniform over 256
-        // bins (χ², 255 dof: mean 255, sd ≈ 22.6; bound 390 ≈ 6 sd).
+        // The cubic mode's point of cell c is `point_raw` (16-bit integers per axis) of the
+        // multiplicative hash of its key (as `cubic` builds it). Over 256² cells, with u
+        // quantised to 16 levels by its top 4 bits and again by bits 4–7 (the low bits of
+        // a multiplicative hash alone fail this: χ² > 2000 for the pair (u₁ of c, u₁ of
+        // c + y)): the joint (u₀, u₁) of a cell and the pairs (u₀ of c, u₀ of c + x), (u₁ of
+        // c, u₁ of c + y), (u₀ of c, u₁ of c + x + y), (u₁ of c, u₀ of c + y), (u₁ of c, u₁
+        // of c + x) are uniform over 256 bins (χ², 255 dof: mean 255, sd ≈ 22.6; bound
+        // 390 ≈ 6 sd).
         for seed in [0u32, 1, 7, 99, 12345, 0x8000_0005] {
-            let unit = |x: i32, y: i32| {
-                let u = point_unit::<f32, 2>(multiplicative(seed, [x as u32, y as u32]));
-                [(u[0] * 16.0) as usize, (u[1] * 16.0) as usize]
-            };
-            let mut bins = [[0u32; 256]; 5];
-            for y in -128..128 {
-                for x in -128..128 {
-                    let u = unit(x, y);
-                    let pairs = [
-                        (u[0], u[1]),
-                        (u[0], unit(x + 1, y)[0]),
-                        (u[1], unit(x, y + 1)[1]),
-                        (u[0], unit(x + 1, y + 1)[1]),
-                        (u[1], unit(x, y + 1)[0]),
-                    ];
-                    for (b, (p, q)) in bins.iter_mut().zip(pairs) {
-                        b[p * 16 + q] += 1;
+            for shift in [12, 4] {
+                let unit = |x: i32, y: i32| {
+                    let u = point_raw::<f32, 2>(multiplicative(seed, [x as u32, y as u32]));
+                    u.map(|v| (v as usize >> shift) & 15)
+                };
+                let mut bins = [[0u32; 256]; 6];
+                for y in -128..128 {
+                    for x in -128..128 {
+                        let u = unit(x, y);
+                        let pairs = [
+                            (u[0], u[1]),
+                            (u[0], unit(x + 1, y)[0]),
+                            (u[1], unit(x, y + 1)[1]),
+                            (u[0], unit(x + 1, y + 1)[1]),
+                            (u[1], unit(x, y + 1)[0]),
+                            (u[1], unit(x + 1, y)[1]),
+                        ];
+                        for (b, (p, q)) in bins.iter_mut().zip(pairs) {
+                            b[p * 16 + q] += 1;
+                        }
                     }
                 }
-            }
-            for (k, b) in bins.iter().enumerate() {
-                assert!(chi2(b) < 390.0, "seed {seed}, statistic {k}: χ² {}", chi2(b));
+                for (k, b) in bins.iter().enumerate() {
+                    let c = chi2(b);
+                    assert!(c < 390.0, "seed {seed}, bits >> {shift}, statistic {k}: χ² {c}");
+                }
             }
         }
     }
