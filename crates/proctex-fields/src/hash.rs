@@ -284,7 +284,9 @@ mod tests {
         };
         for seed in [0, 1, 7, 0x8000_0005] {
             let mut v2: Vec<u32> = (-128..128)
-                .flat_map(|y| (-128..128).map(move |x| lattice::<u32, 2>(seed, [x as u32, y as u32])))
+                .flat_map(|y| {
+                    (-128..128).map(move |x| lattice::<u32, 2>(seed, [x as u32, y as u32]))
+                })
                 .collect();
             let mut v3: Vec<u32> = (-20..20)
                 .flat_map(|z| {

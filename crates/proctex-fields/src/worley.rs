@@ -655,10 +655,7 @@ impl Worley {
                 let h = multiplicative_key(x);
                 let u = point_raw::<R, D>(h);
                 let mut d = [R::zero(); D];
-                axes!(
-                    a < D,
-                    d[a] = js[a] * u[a] + rel[a][(off[a] + RAD) as usize]
-                );
+                axes!(a < D, d[a] = js[a] * u[a] + rel[a][(off[a] + RAD) as usize]);
                 let dist = m.cmp(d);
                 if TRACK {
                     f2 = f2.min(f1.max(dist));
@@ -950,8 +947,8 @@ impl Kernel for Worley {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hash::multiplicative;
     use crate::field::{Field, PointBuf};
+    use crate::hash::multiplicative;
 
     fn points(n: usize) -> PointBuf {
         let mut b = PointBuf::default();
@@ -1333,7 +1330,10 @@ mod tests {
                 }
                 for (k, b) in bins.iter().enumerate() {
                     let c = chi2(b);
-                    assert!(c < 390.0, "seed {seed}, bits >> {shift}, statistic {k}: χ² {c}");
+                    assert!(
+                        c < 390.0,
+                        "seed {seed}, bits >> {shift}, statistic {k}: χ² {c}"
+                    );
                 }
             }
         }
