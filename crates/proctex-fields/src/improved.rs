@@ -34,10 +34,9 @@
 //!   `S·(±c, ±1)` with `c = √2 − 1` (the directions 22.5° + k·45°, the 2D set of
 //!   FastNoise2) and `S = √(11/8 / (1 + c²)) ≈ 1.0833`, chosen by the top 3 bits of the
 //!   hash instead of a table (8 vector instructions per corner against 14 for the
-//!   slice's 16). Their
-//!   mean squared length `tr M = S²(1 + c²)` equals the slice's `11/8`, so the variance is
-//!   the same; `M` is isotropic (`M = (11/16)·I`) where the slice's is not; bound
-//!   `S(1 + c) ≈ 1.53`.
+//!   slice's 16). Their mean squared length `tr M = S²(1 + c²)` equals the slice's
+//!   `11/8`, so the variance is the same; `M` is isotropic (`M = (11/16)·I`) where the
+//!   slice's is not; bound `S(1 + c) ≈ 1.53`.
 //!
 //! Without the reference permutation a per-seed permutation is used (a Fisher–Yates shuffle
 //! driven by [`SplitMix`]). The noise is 0 at every lattice point (all offsets vanish at the
@@ -488,7 +487,9 @@ impl ImprovedPerlin {
             }
         });
         if HASHED && D == 2 {
-            val[0] = val[0] * R::splat(OCTO_SCALE);
+            // `+ 0` turns the −0 that the sign flip of `octo_dot` leaves at lattice points
+            // into +0, as the other forms give there.
+            val[0] = val[0] * R::splat(OCTO_SCALE) + R::zero();
             if GRAD {
                 axes!(a < D, grad[0][a] = grad[0][a] * R::splat(OCTO_SCALE));
             }

@@ -722,7 +722,10 @@ fn reference_fingerprint() {
     let t = gray_scott_table(32, 24, g, &seeding, 42, 250, &|_, _| {}).unwrap();
     assert_eq!(
         fingerprint(&t),
-        0x2e31_7c6c_a69b_396d,
+        // Session 5: the lattice hash key became `(seed ⊕ x·p₀) + y·p₁` (the xor key was
+        // symmetric under c → −c), which changes the seeding jitter; the structural tests
+        // above and the pictures were checked first.
+        0xc549_a41d_0d41_47bc,
         "fingerprint changed: {:#x}",
         fingerprint(&t)
     );
