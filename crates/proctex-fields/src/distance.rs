@@ -39,6 +39,7 @@ impl PlaneDistance {
 }
 
 impl Kernel for PlaneDistance {
+    compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         let mut d = R::zero();
@@ -68,6 +69,7 @@ impl AxisDistance {
 }
 
 impl Kernel for AxisDistance {
+    compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         let q: [R; 3] = crate::lane::gen_array(|a| p[a] - R::splat(self.origin[a]));

@@ -134,6 +134,13 @@ pub trait Kernel: Send + Sync {
 
     /// Evaluates a block at `level` ([`run_kernel_at`] calls this): the specialised kernel
     /// ([`Kernel::specialised`]) driven over the block by [`run_lanes_at`].
+    ///
+    /// Every concrete kernel of this crate overrides this (and [`Kernel::eval_point`]) with
+    /// the same body in its own `impl`, which makes it an ordinary, non-generic function:
+    /// it is compiled once, in this crate, for every level, and a crate that calls it links
+    /// to that copy. Left as the trait's default it would be a generic instance, compiled
+    /// again — every specialisation at every level — in each crate and test binary that
+    /// calls it (see `docs/ARCHITECTURE.md`, "Where kernels are compiled").
     fn eval_block_at(&self, level: Level, p: Points<'_>, out: &mut [f32])
     where
         Self: Sized,
@@ -143,6 +150,16 @@ pub trait Kernel: Send + Sync {
             points: p,
             out,
         });
+    }
+
+    /// Value at one point, on the one-lane scalar path ([`Kernel::eval_lanes`] at `f32`):
+    /// the same bits as the batch path. Overridden like [`Kernel::eval_block_at`] so that it
+    /// is compiled once, here.
+    fn eval_point(&self, p: [f32; 4]) -> f32
+    where
+        Self: Sized,
+    {
+        self.eval_lanes(p)
     }
 }
 
@@ -278,6 +295,6 @@ impl<K: Kernel> Field for K {
         run_kernel(self, p, out);
     }
     fn eval(&self, x: f32, y: f32, z: f32, t: f32) -> f32 {
-        self.eval_lanes([x, y, z, t])
+        self.eval_point([x, y, z, t])
     }
 }

@@ -377,6 +377,7 @@ impl PeriodicGrid {
 }
 
 impl Kernel for PeriodicGrid {
+    compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         let axes = if self.size[2] == 1 { 2 } else { 3 };

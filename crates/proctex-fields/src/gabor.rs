@@ -442,6 +442,7 @@ impl Gabor {
 }
 
 impl Kernel for Gabor {
+    compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         if self.dims == 2 {

@@ -25,7 +25,9 @@ pub trait GradientKernel: Kernel {
     /// Value (same bits as [`Kernel::eval_lanes`]) and gradient at `p = [x, y, z, t]`.
     fn eval_grad_lanes<R: Real>(&self, p: [R; 4]) -> (R, [R; 4]);
 
-    /// Value and gradient at one point.
+    /// Value and gradient at one point. (Like [`Kernel::eval_point`], the concrete kernels
+    /// of this crate override this and [`GradientKernel::eval_grad_block`] with the same
+    /// bodies so that they are compiled once, here.)
     fn eval_grad(&self, p: [f32; 4]) -> (f32, [f32; 4]) {
         self.eval_grad_lanes(p)
     }
@@ -34,24 +36,38 @@ pub trait GradientKernel: Kernel {
     ///
     /// # Panics
     /// When an output slice's length differs from the point count (a programming error).
-    fn eval_grad_block(&self, p: Points<'_>, value: &mut [f32], grad: [&mut [f32]; 4]) {
-        let n = p.len();
-        assert!(
-            value.len() == n && grad.iter().all(|g| g.len() == n),
-            "output length"
-        );
-        let [gx, gy, gz, gt] = grad;
-        let mut i = 0;
-        while i < n {
-            let rest = (n - i).min(WIDTH);
-            let pad = |s: &[f32]| F32x8::from_fn(|l| s[i + l.min(rest - 1)]);
-            let (v, g) = self.eval_grad_lanes([pad(p.x), pad(p.y), pad(p.z), pad(p.t)]);
-            value[i..i + rest].copy_from_slice(&v.0[..rest]);
-            for (out, ga) in [&mut *gx, &mut *gy, &mut *gz, &mut *gt].into_iter().zip(g) {
-                out[i..i + rest].copy_from_slice(&ga.0[..rest]);
-            }
-            i += rest;
+    fn eval_grad_block(&self, p: Points<'_>, value: &mut [f32], grad: [&mut [f32]; 4])
+    where
+        Self: Sized,
+    {
+        grad_block(self, p, value, grad);
+    }
+}
+
+/// [`GradientKernel::eval_grad_block`]'s body: eight lanes at a time, the tail padded by
+/// repeating its last point.
+pub(crate) fn grad_block<K: GradientKernel>(
+    k: &K,
+    p: Points<'_>,
+    value: &mut [f32],
+    grad: [&mut [f32]; 4],
+) {
+    let n = p.len();
+    assert!(
+        value.len() == n && grad.iter().all(|g| g.len() == n),
+        "output length"
+    );
+    let [gx, gy, gz, gt] = grad;
+    let mut i = 0;
+    while i < n {
+        let rest = (n - i).min(WIDTH);
+        let pad = |s: &[f32]| F32x8::from_fn(|l| s[i + l.min(rest - 1)]);
+        let (v, g) = k.eval_grad_lanes([pad(p.x), pad(p.y), pad(p.z), pad(p.t)]);
+        value[i..i + rest].copy_from_slice(&v.0[..rest]);
+        for (out, ga) in [&mut *gx, &mut *gy, &mut *gz, &mut *gt].into_iter().zip(g) {
+            out[i..i + rest].copy_from_slice(&ga.0[..rest]);
         }
+        i += rest;
     }
 }
 

@@ -523,6 +523,7 @@ impl ImprovedPerlin {
 }
 
 impl Kernel for ImprovedPerlin {
+    compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         self.eval_any::<R, false>(p).0
@@ -567,6 +568,7 @@ impl<const D: usize, const HASHED: bool, const PER: bool> Kernel for Spec<'_, D,
 }
 
 impl GradientKernel for ImprovedPerlin {
+    gradient_compiled_here!();
     #[inline(always)]
     fn eval_grad_lanes<R: Real>(&self, p: [R; 4]) -> (R, [R; 4]) {
         self.eval_any::<R, true>(p)

@@ -1,5 +1,57 @@
 //! Crate-internal macros.
 
+/// The entry points of a concrete kernel's `impl Kernel`, [`Kernel::eval_block_at`] and
+/// [`Kernel::eval_point`], with the trait defaults' bodies: written in the `impl`, they are
+/// non-generic functions, compiled once in this crate (every specialisation at every
+/// level) instead of in every crate and test binary that calls them.
+///
+/// [`Kernel::eval_block_at`]: crate::field::Kernel::eval_block_at
+/// [`Kernel::eval_point`]: crate::field::Kernel::eval_point
+macro_rules! compiled_here {
+    () => {
+        #[inline(never)]
+        fn eval_block_at(
+            &self,
+            level: $crate::dispatch::Level,
+            p: $crate::field::Points<'_>,
+            out: &mut [f32],
+        ) {
+            self.specialised($crate::field::BlockAt {
+                level,
+                points: p,
+                out,
+            });
+        }
+        #[inline(never)]
+        fn eval_point(&self, p: [f32; 4]) -> f32 {
+            self.eval_lanes(p)
+        }
+    };
+}
+
+/// [`compiled_here!`] for a concrete kernel's `impl GradientKernel`: its
+/// [`GradientKernel::eval_grad`] and [`GradientKernel::eval_grad_block`].
+///
+/// [`GradientKernel::eval_grad`]: crate::gradient::GradientKernel::eval_grad
+/// [`GradientKernel::eval_grad_block`]: crate::gradient::GradientKernel::eval_grad_block
+macro_rules! gradient_compiled_here {
+    () => {
+        #[inline(never)]
+        fn eval_grad(&self, p: [f32; 4]) -> (f32, [f32; 4]) {
+            self.eval_grad_lanes(p)
+        }
+        #[inline(never)]
+        fn eval_grad_block(
+            &self,
+            p: $crate::field::Points<'_>,
+            value: &mut [f32],
+            grad: [&mut [f32]; 4],
+        ) {
+            $crate::gradient::grad_block(self, p, value, grad);
+        }
+    };
+}
+
 /// Dispatches a kernel's `eval_d::<R, D, GRAD>` on its runtime dimension (1..=4) and scales
 /// the lattice-space gradient to input space.
 macro_rules! dispatch_dims {

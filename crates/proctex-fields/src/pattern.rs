@@ -21,6 +21,7 @@ pub struct Checker {
 }
 
 impl Kernel for Checker {
+    compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         let f = R::splat(self.frequency);
@@ -55,6 +56,7 @@ pub struct Stripes {
 }
 
 impl Kernel for Stripes {
+    compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         let v = p[self.axis.min(3)] * R::splat(self.frequency);

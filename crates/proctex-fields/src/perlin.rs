@@ -256,6 +256,7 @@ impl Perlin {
 }
 
 impl Kernel for Perlin {
+    compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         self.eval_any::<R, false>(p).0
@@ -263,6 +264,7 @@ impl Kernel for Perlin {
 }
 
 impl GradientKernel for Perlin {
+    gradient_compiled_here!();
     #[inline(always)]
     fn eval_grad_lanes<R: Real>(&self, p: [R; 4]) -> (R, [R; 4]) {
         self.eval_any::<R, true>(p)

@@ -536,6 +536,7 @@ impl Simplex {
 }
 
 impl Kernel for Simplex {
+    compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         self.eval_any::<R, false>(p).0
@@ -563,6 +564,7 @@ impl<const CASE: u8> Kernel for Spec<'_, CASE> {
 }
 
 impl GradientKernel for Simplex {
+    gradient_compiled_here!();
     #[inline(always)]
     fn eval_grad_lanes<R: Real>(&self, p: [R; 4]) -> (R, [R; 4]) {
         self.eval_any::<R, true>(p)

@@ -467,6 +467,7 @@ impl SparseConvolution {
 }
 
 impl Kernel for SparseConvolution {
+    compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         let s = R::splat(self.frequency);

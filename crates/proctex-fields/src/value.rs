@@ -299,6 +299,7 @@ fn value_at<R: Real, const D: usize>(seed: u32, c: [R::U; D]) -> R {
 }
 
 impl Kernel for ValueNoise {
+    compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         self.eval_any::<R, false>(p).0
@@ -306,6 +307,7 @@ impl Kernel for ValueNoise {
 }
 
 impl GradientKernel for ValueNoise {
+    gradient_compiled_here!();
     #[inline(always)]
     fn eval_grad_lanes<R: Real>(&self, p: [R; 4]) -> (R, [R; 4]) {
         self.eval_any::<R, true>(p)

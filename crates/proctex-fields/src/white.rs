@@ -181,6 +181,7 @@ impl WhiteNoise {
 }
 
 impl Kernel for WhiteNoise {
+    compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         let s = R::splat(self.frequency);

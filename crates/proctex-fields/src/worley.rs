@@ -935,6 +935,7 @@ impl<M: MetricOp, const D: usize> Kernel for Poisson<'_, M, D> {
 }
 
 impl Kernel for Worley {
+    compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         self.by_dims(LanesAt(p))

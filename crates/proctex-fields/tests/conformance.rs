@@ -887,14 +887,14 @@ fn gradient_misses<K: GradientKernel>(name: &str, k: &K, dims: usize) -> f64 {
         let (v, g) = k.eval_grad(p);
         assert_eq!(
             v.to_bits(),
-            k.eval_lanes(p).to_bits(),
+            k.eval_point(p).to_bits(),
             "{name}: value bits differ"
         );
         for a in 0..4 {
             let (mut lo, mut hi) = (p, p);
             lo[a] -= h;
             hi[a] += h;
-            let fd = (f64::from(k.eval_lanes(hi)) - f64::from(k.eval_lanes(lo)))
+            let fd = (f64::from(k.eval_point(hi)) - f64::from(k.eval_point(lo)))
                 / (f64::from(hi[a]) - f64::from(lo[a]));
             if a >= dims {
                 assert_eq!(g[a], 0.0, "{name}: unused axis {a} has a gradient");

@@ -7,7 +7,6 @@ use proctex_fields::fade::Fade;
 use proctex_fields::fractal::{Fractal, FractalParams};
 use proctex_fields::hash::SplitMix;
 use proctex_fields::improved::{ImprovedPerlin, REFERENCE_PERMUTATION};
-use proctex_fields::lane::{F32x16, F32x8, Real};
 use proctex_fields::pattern::{Checker, StripeProfile, Stripes};
 use proctex_fields::perlin::Perlin;
 use proctex_fields::simplex::Simplex;
@@ -49,40 +48,12 @@ fn check<K: Kernel>(name: &str, k: &K) {
     let mut reference = vec![0.0; n];
     run_kernel_at(Level::Portable, k, p, &mut reference);
     for i in 0..n {
-        let scalar = k.eval_lanes([cols[0][i], cols[1][i], cols[2][i], cols[3][i]]);
+        let scalar = k.eval_point([cols[0][i], cols[1][i], cols[2][i], cols[3][i]]);
         assert_eq!(
             scalar.to_bits(),
             reference[i].to_bits(),
             "{name}: scalar vs lanes at {i}"
         );
-    }
-    // Both array lane widths, called directly (portable code, no target features).
-    let mut i = 0;
-    while i < n {
-        let at = |c: &Vec<f32>, l: usize| c[(i + l).min(n - 1)];
-        let v8 = k.eval_lanes::<F32x8>(core::array::from_fn(|a| {
-            F32x8::from_fn(|l| at(&cols[a], l))
-        }));
-        let v16 = k.eval_lanes::<F32x16>(core::array::from_fn(|a| {
-            F32x16::from_fn(|l| at(&cols[a], l))
-        }));
-        for l in 0..16.min(n - i) {
-            assert_eq!(
-                v16.lane(l).to_bits(),
-                reference[i + l].to_bits(),
-                "{name}: F32x16 at {}",
-                i + l
-            );
-            if l < 8 {
-                assert_eq!(
-                    v8.lane(l).to_bits(),
-                    reference[i + l].to_bits(),
-                    "{name}: F32x8 at {}",
-                    i + l
-                );
-            }
-        }
-        i += 16;
     }
     for level in Level::available() {
         let mut out = vec![0.0; n];
@@ -227,7 +198,7 @@ fn improved_reference_matches_table_form_bit_for_bit() {
                 r.range(-300.0, 300.0),
             ];
             let q = if dims == 2 { [p[0], p[1], 0.0] } else { p };
-            let v = k.eval_lanes([p[0], p[1], if dims == 2 { 0.0 } else { p[2] }, 0.0]);
+            let v = k.eval_point([p[0], p[1], if dims == 2 { 0.0 } else { p[2] }, 0.0]);
             assert_eq!(
                 v.to_bits(),
                 improved_table_form(q, dims).to_bits(),

@@ -38,7 +38,7 @@ fn seed_form_is_bounded() {
         let bound = 1.0 + (dims as f32).sqrt();
         let mut max = 0.0f32;
         for p in random_points(20_000, dims as u64, 50.0) {
-            let v = n.eval_lanes(p);
+            let v = n.eval_point(p);
             assert!(v.is_finite() && v.abs() <= bound, "dims {dims}: {v}");
             max = max.max(v.abs());
         }
@@ -67,7 +67,7 @@ fn seed_form_is_lipschitz_continuous() {
             p[2] + h * dir[2] / len,
             0.0,
         ];
-        let dv = (n.eval_lanes(p) - n.eval_lanes(q)).abs();
+        let dv = (n.eval_point(p) - n.eval_point(q)).abs();
         // Allow for the rounding of p + h·dir (|p| <= 20: ulp ~ 2e-6 per coordinate).
         assert!(dv <= lip * (h + 1e-5) + 1e-5, "jump {dv} over {h}");
     }
@@ -81,14 +81,14 @@ fn different_seeds_give_different_fields() {
         let b = Perlin::new(2, dims);
         let differ = pts
             .iter()
-            .filter(|p| a.eval_lanes(**p) != b.eval_lanes(**p))
+            .filter(|p| a.eval_point(**p) != b.eval_point(**p))
             .count();
         assert!(differ > 250, "dims {dims}: only {differ} of 256 differ");
         let va = ValueNoise::new(1, dims);
         let vb = ValueNoise::new(2, dims);
         let differ = pts
             .iter()
-            .filter(|p| va.eval_lanes(**p) != vb.eval_lanes(**p))
+            .filter(|p| va.eval_point(**p) != vb.eval_point(**p))
             .count();
         assert!(differ > 250);
     }
@@ -142,7 +142,7 @@ fn value_noise_hits_lattice_values_and_stays_in_range() {
         assert_eq!(m.eval(7.0, -2.0, 0.0, 0.0), at(7.0, -2.0));
     }
     for p in random_points(10_000, 5, 40.0) {
-        assert!(n.eval_lanes(p).abs() <= 1.0);
+        assert!(n.eval_point(p).abs() <= 1.0);
     }
 }
 
@@ -166,11 +166,11 @@ fn fbm_drift_vectors_shift_octaves_as_specified() {
         let (mut freq, mut amp) = (1.0f32, 1.0f32);
         for d in &drift {
             let q: [f32; 4] = core::array::from_fn(|a| p[a] * freq + d[a]);
-            expected += amp * noise.eval_lanes(q);
+            expected += amp * noise.eval_point(q);
             freq *= 2.0;
             amp *= 0.5;
         }
-        assert_eq!(f.eval_lanes(p), expected);
+        assert_eq!(f.eval_point(p), expected);
     }
     // Moving an octave's drift changes the sum by exactly that octave's difference.
     let mut moved = drift.clone();
@@ -184,10 +184,10 @@ fn fbm_drift_vectors_shift_octaves_as_specified() {
         },
     );
     let p = [0.3f32, 0.7, 0.1, 0.0];
-    let diff = f.eval_lanes(p) - g.eval_lanes(p);
+    let diff = f.eval_point(p) - g.eval_point(p);
     let q1 = p.map(|v| v * 2.0);
     let q1d: [f32; 4] = core::array::from_fn(|a| q1[a] + drift[1][a]);
-    let expected = 0.5 * (noise.eval_lanes(q1d) - noise.eval_lanes(q1));
+    let expected = 0.5 * (noise.eval_point(q1d) - noise.eval_point(q1));
     assert!((diff - expected).abs() < 1e-5, "{diff} vs {expected}");
 }
 
@@ -195,7 +195,7 @@ fn fbm_drift_vectors_shift_octaves_as_specified() {
 fn normalized_fractal_keeps_the_sources_range() {
     let f = Fractal::new(Perlin::new(1, 2), FractalParams::turbulence(6));
     for p in random_points(5_000, 9, 10.0) {
-        let v = f.eval_lanes(p);
+        let v = f.eval_point(p);
         assert!((0.0..=1.0 + 2f32.sqrt()).contains(&v));
     }
 }

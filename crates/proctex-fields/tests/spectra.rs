@@ -478,7 +478,7 @@ fn check_levels<K: proctex_fields::Kernel>(name: &str, k: &K) {
     let mut reference = vec![0.0; n];
     run_kernel_at(Level::Portable, k, p, &mut reference);
     for i in 0..n {
-        let s = k.eval_lanes([cols[0][i], cols[1][i], cols[2][i], cols[3][i]]);
+        let s = k.eval_point([cols[0][i], cols[1][i], cols[2][i], cols[3][i]]);
         assert_eq!(
             s.to_bits(),
             reference[i].to_bits(),
@@ -543,7 +543,16 @@ fn noise_family_levels_agree_bit_for_bit() {
     let n = Perlin::new(6, 3);
     check_levels(
         "warp",
-        &Warp::new(Worley::new(7, 2), [n.clone(), n.clone(), n.clone()], 0.4),
+        // A small source: the wrapper is what is checked here, and a family kernel such as
+        // Worley would put every one of its specialisations into this test binary.
+        &Warp::new(
+            proctex_fields::pattern::Checker {
+                frequency: 3.0,
+                dims: 3,
+            },
+            [n.clone(), n.clone(), n.clone()],
+            0.4,
+        ),
     );
     check_levels(
         "fractal warp",
