@@ -109,10 +109,14 @@ pub const MULT_HASH: u32 = 0x27d4_eb2d;
 /// hashing (Knuth, *The Art of Computer Programming* vol. 3, §6.4: the top bits of an odd
 /// multiple depend on every bit of the key), close to the hash FastNoise Lite uses for its
 /// gradient noises. One multiply per corner against the three of [`lattice`] once the
-/// per-axis products are shared between corners. Without the fold the top 4 bits over a
-/// 256² block of cells fail a χ² uniformity test for some seeds (χ² ≈ 44 on 15 degrees of
-/// freedom for seed 12345); with it they pass for every seed tried. The low bits are weak
-/// (bit 0 is a xor of key bits), so callers take the top bits (`>> (32 − k)`).
+/// per-axis products are shared between corners. Without the fold the hash of `c + x` is
+/// a fixed function of the hash of `c` plus a constant (the key is linear in the cell), and
+/// the top 4 bits of neighbours are far from independent: over a 256² block of cells the
+/// χ² of the pair (cell, +x neighbour) on 255 degrees of freedom is 58 084 for seed 12345
+/// (516 541 for seed 0) without the fold and 281 (263) with it, against a mean of 255
+/// (computed with a replica of this function; the unit test below checks the folded form).
+/// The low bits are weak (bit 0 is a xor of key bits), so callers take the top bits
+/// (`>> (32 − k)`).
 #[inline(always)]
 #[must_use]
 pub fn multiplicative<U: Uint, const D: usize>(seed: u32, coords: [U; D]) -> U {
@@ -175,6 +179,15 @@ impl SplitMix {
     }
 }
 
+/// Pearson's χ² statistic of bin counts against the uniform distribution,
+/// `Σ (cᵢ − e)² / e` with `e` the mean count (for the hash tests here and in `worley`).
+#[cfg(test)]
+pub(crate) fn chi2(counts: &[u32]) -> f64 {
+    let n: u32 = counts.iter().sum();
+    let e = f64::from(n) / counts.len() as f64;
+    counts.iter().map(|&c| (f64::from(c) - e).powi(2) / e).sum()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -219,12 +232,6 @@ mod tests {
     }
 
     /// Chi-square statistic of `counts` against a uniform expectation.
-    fn chi2(counts: &[u32]) -> f64 {
-        let n: u32 = counts.iter().sum();
-        let e = f64::from(n) / counts.len() as f64;
-        counts.iter().map(|&c| (f64::from(c) - e).powi(2) / e).sum()
-    }
-
     #[test]
     fn multiplicative_top_bits_are_uniform_and_independent_between_neighbours() {
         // The 4 top bits are the hashed Perlin gradient index. Over a 256² block of cells

@@ -95,7 +95,9 @@ macro_rules! axes {
     }};
 }
 
-/// One copy of `$body` per listed index below `$n`, with `$a` bound to it.
+/// One copy of `$body` per listed index below `$n`, with `$a` bound to it: [`axes!`] for the
+/// axes of a point, and simplex's corners (`k < D + 1`), where a rolled loop converted the
+/// corner index to float and rebuilt its masks at run time.
 macro_rules! written_out {
     ($a:ident < $n:expr, [$($i:literal)*], $body:expr) => {{
         $(

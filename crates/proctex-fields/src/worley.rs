@@ -949,7 +949,7 @@ impl Kernel for Worley {
 mod tests {
     use super::*;
     use crate::field::{Field, PointBuf};
-    use crate::hash::multiplicative;
+    use crate::hash::{chi2, multiplicative};
 
     fn points(n: usize) -> PointBuf {
         let mut b = PointBuf::default();
@@ -1290,12 +1290,6 @@ mod tests {
     }
 
     /// Chi-square statistic of `counts` against a uniform expectation.
-    fn chi2(counts: &[u32]) -> f64 {
-        let n: u32 = counts.iter().sum();
-        let e = f64::from(n) / counts.len() as f64;
-        counts.iter().map(|&c| (f64::from(c) - e).powi(2) / e).sum()
-    }
-
     #[test]
     fn cubic_feature_points_are_uniform_and_independent_between_neighbours() {
         // The cubic mode's point of cell c is `point_raw` (16-bit integers per axis) of the
