@@ -9,7 +9,7 @@
 //! blanket implementation.
 
 use crate::dispatch::Level;
-use crate::lane::{F32x16, F32x8, Real};
+use crate::lane::{F32x8, Real};
 
 /// A structure-of-arrays block of points. All four slices have the same length.
 #[derive(Clone, Copy, Debug)]
@@ -208,7 +208,9 @@ unsafe fn run_avx2<K: Kernel>(k: &K, p: Points<'_>, out: &mut [f32]) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512bw,avx512dq")]
 unsafe fn run_avx512<K: Kernel>(k: &K, p: Points<'_>, out: &mut [f32]) {
-    run_lanes::<F32x16, K>(k, p, out);
+    // The crate-private 16-lane type whose table reads are register permutes; creating its
+    // values here, and only here, is what makes those sound (see `lane::Avx512F32`).
+    run_lanes::<crate::lane::Avx512F32, K>(k, p, out);
 }
 
 /// Runs `k` over the block with lane type `L`; the tail is padded by repeating its last point.

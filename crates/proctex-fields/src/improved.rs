@@ -194,8 +194,18 @@ const GRAD4: [[f32; 32]; 4] = grad4();
 /// `((0 + g₀o₀) + g₁o₁) + g₂o₂` (gradient components in `{0, ±1}`): a product with a zero
 /// component is `±0` and changes no sum that starts from `+0`, and the two non-zero terms
 /// are added once, in either order.
+///
+/// Where a 16-entry table read is one register permute ([`Real::TABLE16`], the AVX-512
+/// level), the table form itself is cheaper: three `vpermps`, three multiplies and three
+/// adds per corner against about fourteen instructions (the approach of FastNoise2's
+/// AVX-512 gradients).
 #[inline(always)]
 fn grad_dot<R: Real, const D: usize>(h: R::U, o: [R; D]) -> R {
+    if R::TABLE16 {
+        let mut v = R::zero();
+        axes!(a < D, v = v + R::lookup16(&GRAD3[a], h) * o[a]);
+        return v;
+    }
     let zero = R::U::splat(0);
     let oz = if D == 3 { o[D - 1] } else { R::zero() };
     let first = R::select((h & R::U::splat(8)).eq(zero), o[0], o[1]);
@@ -455,15 +465,15 @@ impl ImprovedPerlin {
             if D == 2 || D == 3 {
                 val[corner] = grad_dot(h, o);
                 if GRAD {
-                    axes!(a < D, grad[corner][a] = R::gather(&GRAD3[a], h));
+                    axes!(a < D, grad[corner][a] = R::lookup16(&GRAD3[a], h));
                 }
             } else {
                 let mut v = R::zero();
                 axes!(a < D, {
                     let g = match D {
-                        1 => R::gather(&GRAD1, h),
+                        1 => R::lookup16(&GRAD1, h),
                         4 => R::gather(&GRAD4[a], h),
-                        _ => R::gather(&GRAD3[a], h),
+                        _ => R::lookup16(&GRAD3[a], h),
                     };
                     v = v + g * o[a];
                     if GRAD {

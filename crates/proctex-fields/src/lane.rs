@@ -8,6 +8,9 @@
 //! in the same order (no fused multiply-add, no fast-math, a `floor` that gives the same
 //! bits for every input), the scalar and batch paths give the same bits; the dispatch tests
 //! check it for every lane width and instruction-set level.
+//!
+//! The AVX-512 level runs a crate-private copy of [`F32x16`] whose [`Real::lookup16`] is
+//! one register permute (`vpermps`) instead of a gather; see `Avx512F32` below.
 
 use core::ops::{Add, BitAnd, BitOr, BitXor, Div, Mul, Neg, Not, Shl, Shr, Sub};
 
@@ -89,6 +92,17 @@ pub trait Real:
     fn select(mask: Self::M, a: Self, b: Self) -> Self;
     /// Reads `table[idx & (table.len() - 1)]` per lane; `table.len()` must be a power of two.
     fn gather(table: &[f32], idx: Self::U) -> Self;
+    /// True when [`Real::lookup16`] is one register permute (the AVX-512 level's lane
+    /// type), so that a 16-entry table is cheaper than a chain of selects; kernels that
+    /// have both forms pick the table by this constant (the two give the same bits).
+    const TABLE16: bool = false;
+    /// `table[idx & 15]` per lane: [`Real::gather`] from a 16-entry table, except at the
+    /// AVX-512 level, where the table is one 512-bit register and the read one
+    /// `vpermps` (the approach of FastNoise2's AVX-512 gradient selection).
+    #[inline(always)]
+    fn lookup16(table: &[f32; 16], idx: Self::U) -> Self {
+        Self::gather(table, idx)
+    }
     /// Loads `LANES` values from the front of `s`.
     fn load(s: &[f32]) -> Self;
     /// Stores `LANES` values to the front of `s`.
@@ -143,6 +157,10 @@ pub trait Uint:
     fn wsub(self, o: Self) -> Self;
     /// Wrapping multiplication.
     fn wmul(self, o: Self) -> Self;
+    /// Rotation left by `s` bits (`s < 32`): one `vprold` at the AVX-512 level. (A left
+    /// shift of a product is not a substitute: LLVM turns `(a·K) << s` into a second
+    /// multiply, by `K << s`.)
+    fn rotl(self, s: u32) -> Self;
     /// The lanes read as `i32` and converted to float.
     fn to_real_signed(self) -> Self::R;
     /// The low 24 bits converted to a float in `[0, 1)` (exact).
@@ -357,6 +375,10 @@ impl Uint for u32 {
         self.wrapping_mul(o)
     }
     #[inline(always)]
+    fn rotl(self, s: u32) -> Self {
+        self.rotate_left(s)
+    }
+    #[inline(always)]
     fn to_real_signed(self) -> f32 {
         self as i32 as f32
     }
@@ -408,21 +430,22 @@ macro_rules! lanewise {
 }
 
 macro_rules! lane_types {
-    ($F:ident, $U:ident, $M:ident, $n:expr, $al:literal, $floor:ident) => {
+    ($vis:vis $F:ident, $U:ident, $M:ident, $n:expr, $al:literal, $floor:ident
+     $(, { $($real_extra:tt)* })?) => {
 #[doc = concat!(stringify!($n), " `f32` lanes.")]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C, align($al))]
-pub struct $F(pub [f32; $n]);
+$vis struct $F($vis [f32; $n]);
 
 #[doc = concat!(stringify!($n), " `u32` lanes.")]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[repr(C, align($al))]
-pub struct $U(pub [u32; $n]);
+$vis struct $U($vis [u32; $n]);
 
 #[doc = concat!(stringify!($n), " lane masks, each all ones or all zeros.")]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[repr(C, align($al))]
-pub struct $M(pub [u32; $n]);
+$vis struct $M($vis [u32; $n]);
 
 lanewise!($F, Add, add, +, $n);
 lanewise!($F, Sub, sub, -, $n);
@@ -579,6 +602,7 @@ impl Real for $F {
     fn powf(self, e: f32) -> Self {
         $F(self.0.map(|v| f32::powf(v, e)))
     }
+    $($($real_extra)*)?
 }
 
 impl Uint for $U {
@@ -603,6 +627,10 @@ impl Uint for $U {
     #[inline(always)]
     fn wmul(self, o: Self) -> Self {
         $U(gen_array(|i| self.0[i].wrapping_mul(o.0[i])))
+    }
+    #[inline(always)]
+    fn rotl(self, s: u32) -> Self {
+        $U(map_array(self.0, |v| v.rotate_left(s)))
     }
     #[inline(always)]
     fn to_real_signed(self) -> $F {
@@ -637,8 +665,33 @@ impl Uint for $U {
     };
 }
 
-lane_types!(F32x8, U32x8, M32x8, WIDTH, 32, floor_scalar);
-lane_types!(F32x16, U32x16, M32x16, WIDTH16, 64, floor_native);
+lane_types!(pub F32x8, U32x8, M32x8, WIDTH, 32, floor_scalar);
+lane_types!(pub F32x16, U32x16, M32x16, WIDTH16, 64, floor_native);
+
+// The AVX-512 level's lane types: `F32x16` with `lookup16` as one `vpermps`. They are
+// private to the crate, and the only code that creates a value of them is
+// `field::run_avx512`, which runs only after `dispatch::detected()` has found AVX-512 F
+// on the CPU: that is what makes the intrinsic below sound. (`F32x16` is public, so any
+// code on any CPU may use it; its `lookup16` stays the portable gather.)
+#[cfg(target_arch = "x86_64")]
+lane_types!(pub(crate) Avx512F32, Avx512U32, Avx512M32, WIDTH16, 64, floor_native, {
+    const TABLE16: bool = true;
+    #[inline(always)]
+    fn lookup16(table: &[f32; 16], idx: Avx512U32) -> Self {
+        use core::arch::x86_64::{__m512, __m512i, _mm512_permutexvar_ps};
+        // SAFETY: a value of `Avx512U32` exists only in code called from
+        // `field::run_avx512`, which is only entered on a CPU with AVX-512 F (see above),
+        // so the instruction exists. `__m512`/`__m512i` and the 64-byte lane arrays have the
+        // same size, and every bit pattern is valid for both.
+        unsafe {
+            let t: __m512 = core::mem::transmute::<[f32; 16], __m512>(*table);
+            let i: __m512i = core::mem::transmute::<[u32; 16], __m512i>(idx.0);
+            Avx512F32(core::mem::transmute::<__m512, [f32; 16]>(
+                _mm512_permutexvar_ps(i, t),
+            ))
+        }
+    }
+});
 
 #[cfg(test)]
 mod tests {

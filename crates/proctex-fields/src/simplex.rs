@@ -377,7 +377,8 @@ impl Simplex {
             3 => {
                 // Multiply-shift reduction of 16 hash bits to 0..12.
                 let i = ((h >> 16).wmul(R::U::splat(12))) >> 16;
-                R::gather(&GRAD3[a], i)
+                // One `vpermps` at the AVX-512 level, a gather elsewhere (`Real::lookup16`).
+                R::lookup16(&GRAD3[a], i)
             }
             _ => R::gather(&GRAD4[a], h >> 27),
         }

@@ -19,8 +19,9 @@
 //! # Feature points ([`FeaturePoints`])
 //! - **Cubic** (default): one point per unit cell `c`, at `c + ½ + j·(u − ½)` with `u`
 //!   uniform in the cell (from the multiplicative hash [`crate::hash::multiplicative`] of
-//!   `c`, one multiply per cell: 16 bits per axis in 2D, 3D's third axis from a second
-//!   hash) and jitter `j ∈ [0, 1]`. `j = 1` is a uniform point per cell (a *jittered
+//!   `c`, one multiply per cell: two axes from one 32-bit hash `h` — `h` and `rotl(h, 16)
+//!   ⊕ h` read as signed fractions, whose top 16 bits are independent — and 3D's third axis
+//!   from a second hash) and jitter `j ∈ [0, 1]`. `j = 1` is a uniform point per cell (a *jittered
 //!   grid*: one point per cell, density 1, more regular than Poisson); `j = 0` is the
 //!   square/cubic lattice of cell centres.
 //! - **Tetrahedral**: the simplex-lattice cells. Space is skewed by `F = (√(D+1) − 1)/D`
@@ -311,23 +312,35 @@ const POISSON_SALT: u32 = 0x0b0a_55c3;
 /// Stream word of a Poisson impulse that names it (for cell values).
 const ID_WORD: u32 = 7;
 
-/// Scale of [`point_raw`]'s integers per axis (`u = raw·scale`).
-const RAW_SCALE: [f32; 3] = [1.0 / 65_536.0, 1.0 / 65_536.0, 1.0 / 16_777_216.0];
-/// The largest integer [`point_raw`] gives per axis.
-const RAW_MAX: [f32; 3] = [65_535.0, 65_535.0, 16_777_215.0];
+/// Scale of [`point_raw`]'s integers per axis (`u = raw·scale + centre`).
+const RAW_SCALE: [f32; 3] = [
+    1.0 / 4_294_967_296.0,
+    1.0 / 4_294_967_296.0,
+    1.0 / 16_777_216.0,
+];
+/// The smallest value [`point_raw`] gives per axis.
+const RAW_MIN: [f32; 3] = [-2_147_483_648.0, -2_147_483_648.0, 0.0];
+/// The largest value [`point_raw`] gives per axis (`2³¹ − 1` converts to `2³¹`).
+const RAW_MAX: [f32; 3] = [2_147_483_648.0, 2_147_483_648.0, 16_777_215.0];
+/// What centres the signed axes: `u = raw·scale + centre ∈ [0, 1]`.
+const RAW_CENTRE: [f32; 3] = [0.5, 0.5, 0.0];
 
-/// The integers behind [`point_unit`]: `u₀·2¹⁶` from the top 16 bits of one feature-point
-/// hash, `u₁·2¹⁶` from its low 16 bits xor-ed with the top 16 (the low bits of a
-/// multiplicative hash are weak alone; `(hₕ, hₗ) ↦ (hₕ, hₗ ⊕ hₕ)` is a bijection, so a
-/// uniform 32-bit hash still gives independent uniform `u₀, u₁`), and `u₂·2²⁴` from the top
-/// 24 bits of a second hash.
+/// The values behind [`point_unit`], in as few instructions as possible (one conversion
+/// for `u₀`; a rotation, an xor and a conversion for `u₁`: the cubic mode spends them once
+/// per visited cell): `u₀ − ½ = h·2⁻³²` with `h` read as a signed integer (its top bits are
+/// the well-mixed ones; the low ones move the point by less than 2⁻¹⁶ of a cell), `u₁ − ½`
+/// the same of `rotl(h, 16) ⊕ h`, whose top 16 bits are the low 16 bits of `h` xor-ed with
+/// the top 16 (the low bits of a multiplicative hash are weak alone; `(hₕ, hₗ) ↦ (hₕ, hₗ ⊕
+/// hₕ)` is a bijection, so a uniform 32-bit hash still gives independent uniform `u₀, u₁`),
+/// and `u₂·2²⁴` from the top 24 bits of a second hash. (`(h ⊕ h>>16) & 0xffff`, the same
+/// bits unsigned, became two byte shuffles and an xor at the AVX-512 level, and `h << 16`
+/// a second multiply.)
 #[inline(always)]
 fn point_raw<R: Real, const D: usize>(h: R::U) -> [R; D] {
     let mut u = [R::zero(); D];
-    let high = h >> 16;
-    u[0] = high.to_real_signed();
+    u[0] = h.to_real_signed();
     if D > 1 {
-        u[1] = ((h ^ high) & R::U::splat(0xffff)).to_real_signed();
+        u[1] = (h.rotl(16) ^ h).to_real_signed();
     }
     if D > 2 {
         u[2] = (mix32(h ^ R::U::splat(0x68e3_1da4)) >> 8).to_real_signed();
@@ -335,12 +348,15 @@ fn point_raw<R: Real, const D: usize>(h: R::U) -> [R; D] {
     u
 }
 
-/// `D` uniforms in `[0, 1)` from one feature-point hash: [`point_raw`] times
-/// [`RAW_SCALE`].
+/// `D` uniforms in `[0, 1]` from one feature-point hash: [`point_raw`] times
+/// [`RAW_SCALE`] plus [`RAW_CENTRE`].
 #[inline(always)]
 fn point_unit<R: Real, const D: usize>(h: R::U) -> [R; D] {
     let mut u = point_raw::<R, D>(h);
-    axes!(a < D, u[a] = u[a] * R::splat(RAW_SCALE[a]));
+    axes!(
+        a < D,
+        u[a] = u[a] * R::splat(RAW_SCALE[a]) + R::splat(RAW_CENTRE[a])
+    );
     u
 }
 
@@ -626,19 +642,22 @@ impl Worley {
         // The 3ᴰ core first; the outer ring's products only when it is visited.
         products!(-1, 1);
         let jit = self.jitter;
-        let base = 0.5 - 0.5 * jit;
-        // dₐ = jsₐ·rawₐ + relₐ[o]: the point's raw offset (`point_raw`) scaled by
-        // `j·2⁻¹⁶` (3D's third axis `j·2⁻²⁴`; a power-of-two scaling of `j`, exact) plus
-        // `(o + base) − fₐ`, shared by the cells of one offset.
+        // The point of the cell at offset o is at o + ½ − ½j + j·uₐ (uₐ = rawₐ·scaleₐ +
+        // centreₐ ∈ [0, 1]), so its offset from the sample is dₐ = jsₐ·rawₐ + relₐ[o]:
+        // the raw value (`point_raw`) scaled by `j·2⁻³²` (3D's third axis `j·2⁻²⁴`; a
+        // power-of-two scaling of `j`, exact) plus `(o + baseₐ) − fₐ`, with `baseₐ = ½ −
+        // ½j + j·centreₐ`, shared by the cells of one offset.
         let mut js = [R::zero(); D];
         let mut rel = [[R::zero(); MAX_SIDE]; D];
         axes!(a < D, {
             js[a] = R::splat(jit * RAW_SCALE[a]);
+            let base = 0.5 - 0.5 * jit + jit * RAW_CENTRE[a];
             for o in -RAD..=RAD {
                 rel[a][(o + RAD) as usize] = R::splat(o as f32 + base) - f[a];
             }
         });
-        let init = R::splat(m.cmp_of(RAD as f32 + base));
+        // The clamp distance `RAD + ½ − j/2` ([`Worley::clamp_distance`]).
+        let init = R::splat(m.cmp_of(RAD as f32 + (0.5 - 0.5 * jit)));
         let mut f1 = init;
         let mut f2 = init;
         let mut h1 = R::U::splat(0);
@@ -680,8 +699,8 @@ impl Worley {
             return self.finish(m, f1, f2, h1, 1.0);
         }
         // Lower bounds of |dₐ| for a point of the cell at offset o, from the visit's own
-        // rounded operations `dₐ = jsₐ·raw + relₐ[o]`, which are monotone in `raw ∈ [0,
-        // RAW_MAX]`: o > 0: dₐ ≥ relₐ[o] (the value at raw = 0); o < 0: dₐ ≤ its value at
+        // rounded operations `dₐ = jsₐ·raw + relₐ[o]`, which are monotone in `raw ∈
+        // [RAW_MIN, RAW_MAX]`: o > 0: dₐ ≥ its value at RAW_MIN; o < 0: dₐ ≤ its value at
         // RAW_MAX, so |dₐ| ≥ −that. The compare space is monotone in every |dₐ|.
         let mut low = [[R::zero(); MAX_SIDE]; D];
         if ADAPT {
@@ -690,7 +709,9 @@ impl Worley {
                     let o = k as i32 - RAD;
                     let r = rel[a][k];
                     *l = match o.cmp(&0) {
-                        core::cmp::Ordering::Greater => r.max(R::zero()),
+                        core::cmp::Ordering::Greater => {
+                            (js[a] * R::splat(RAW_MIN[a]) + r).max(R::zero())
+                        }
                         core::cmp::Ordering::Less => {
                             (-(js[a] * R::splat(RAW_MAX[a]) + r)).max(R::zero())
                         }
@@ -1289,12 +1310,11 @@ mod tests {
         }
     }
 
-    /// Chi-square statistic of `counts` against a uniform expectation.
     #[test]
     fn cubic_feature_points_are_uniform_and_independent_between_neighbours() {
-        // The cubic mode's point of cell c is `point_raw` (16-bit integers per axis) of the
-        // multiplicative hash of its key (as `cubic` builds it). Over 256² cells, with u
-        // quantised to 16 levels by its top 4 bits and again by bits 4–7 (the low bits of
+        // The cubic mode's point of cell c is `point_unit` of the multiplicative hash of its
+        // key (as `cubic` builds it). Over 256² cells, with u quantised to 2¹⁶ levels and
+        // binned by the top 4 bits of the level and again by its bits 4–7 (the low bits of
         // a multiplicative hash alone fail this: χ² > 2000 for the pair (u₁ of c, u₁ of
         // c + y)): the joint (u₀, u₁) of a cell and the pairs (u₀ of c, u₀ of c + x), (u₁ of
         // c, u₁ of c + y), (u₀ of c, u₁ of c + x + y), (u₁ of c, u₀ of c + y), (u₁ of c, u₁
@@ -1303,8 +1323,8 @@ mod tests {
         for seed in [0u32, 1, 7, 99, 12345, 0x8000_0005] {
             for shift in [12, 4] {
                 let unit = |x: i32, y: i32| {
-                    let u = point_raw::<f32, 2>(multiplicative(seed, [x as u32, y as u32]));
-                    u.map(|v| (v as usize >> shift) & 15)
+                    let u = point_unit::<f32, 2>(multiplicative(seed, [x as u32, y as u32]));
+                    u.map(|v| (((v * 65_536.0) as usize).min(65_535) >> shift) & 15)
                 };
                 let mut bins = [[0u32; 256]; 6];
                 for y in -128..128 {
