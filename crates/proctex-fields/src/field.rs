@@ -140,7 +140,7 @@ pub trait Kernel: Send + Sync {
     /// it is compiled once, in this crate, for every level, and a crate that calls it links
     /// to that copy. Left as the trait's default it would be a generic instance, compiled
     /// again — every specialisation at every level — in each crate and test binary that
-    /// calls it (see `docs/ARCHITECTURE.md`, "Where kernels are compiled").
+    /// calls it (see `ARCHITECTURE.md`, "Where kernels are compiled").
     fn eval_block_at(&self, level: Level, p: Points<'_>, out: &mut [f32])
     where
         Self: Sized,
