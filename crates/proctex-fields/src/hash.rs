@@ -231,7 +231,6 @@ mod tests {
         }
     }
 
-    /// Chi-square statistic of `counts` against a uniform expectation.
     #[test]
     fn multiplicative_top_bits_are_uniform_and_independent_between_neighbours() {
         // The 4 top bits are the hashed Perlin gradient index. Over a 256² block of cells

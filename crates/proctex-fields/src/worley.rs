@@ -642,6 +642,8 @@ impl Worley {
         // The 3ᴰ core first; the outer ring's products only when it is visited.
         products!(-1, 1);
         let jit = self.jitter;
+        // Half the gap jitter leaves at each side of a cell: `½ − j/2`.
+        let gap = 0.5 - 0.5 * jit;
         // The point of the cell at offset o is at o + ½ − ½j + j·uₐ (uₐ = rawₐ·scaleₐ +
         // centreₐ ∈ [0, 1]), so its offset from the sample is dₐ = jsₐ·rawₐ + relₐ[o]:
         // the raw value (`point_raw`) scaled by `j·2⁻³²` (3D's third axis `j·2⁻²⁴`; a
@@ -651,13 +653,13 @@ impl Worley {
         let mut rel = [[R::zero(); MAX_SIDE]; D];
         axes!(a < D, {
             js[a] = R::splat(jit * RAW_SCALE[a]);
-            let base = 0.5 - 0.5 * jit + jit * RAW_CENTRE[a];
+            let base = gap + jit * RAW_CENTRE[a];
             for o in -RAD..=RAD {
                 rel[a][(o + RAD) as usize] = R::splat(o as f32 + base) - f[a];
             }
         });
         // The clamp distance `RAD + ½ − j/2` ([`Worley::clamp_distance`]).
-        let init = R::splat(m.cmp_of(RAD as f32 + (0.5 - 0.5 * jit)));
+        let init = R::splat(m.cmp_of(RAD as f32 + gap));
         let mut f1 = init;
         let mut f2 = init;
         let mut h1 = R::U::splat(0);
