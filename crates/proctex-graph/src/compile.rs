@@ -13,6 +13,7 @@ use proctex_textures::color::{parse_hex, Rgb};
 
 use crate::document::{Document, NodeDef, Value};
 use crate::error::{ErrorKind, GraphError};
+use crate::limits::{self, estimate, figure, Budget};
 use crate::program::{Op, Program, PtReg, SharedField, ValReg};
 use crate::registry::{self, DefaultValue, NodeSpec, ParamKind, RangeRule};
 use crate::validate::validate;
@@ -53,6 +54,10 @@ pub struct CompileOptions {
     /// `t + loop_time` then equals the value at `t` bit-exactly. A non-whole cell count is
     /// an error naming the node. `None`: no time period.
     pub loop_time: Option<f32>,
+    /// The work the graph may imply ([`crate::limits`]): an output whose per-sample cost,
+    /// or a document whose one-time compile work, is over it is an error naming the
+    /// estimate, the budget and the node, found before the work is done.
+    pub budget: Budget,
 }
 
 impl Graph {
@@ -64,10 +69,16 @@ impl Graph {
     /// Validates and compiles every output of `doc` with `options`.
     pub fn compile_with(doc: &Document, options: &CompileOptions) -> Result<Graph, GraphError> {
         validate(doc)?;
+        let index = doc.node_index();
+        let mut setup = 0.0;
         let mut outputs = Vec::new();
         for o in &doc.outputs {
             let mut c = Compiler {
                 doc,
+                index: &index,
+                budget: options.budget,
+                cost: 0.0,
+                setup: &mut setup,
                 ops: Vec::new(),
                 registers: 4,
                 memo: HashMap::new(),
@@ -82,7 +93,13 @@ impl Graph {
                     format!("undefined node '{}'", o.node),
                 )
             })?;
-            let result = c.compile_node(node, PtReg::INPUT)?;
+            let result = c.compile_node(node, PtReg::INPUT).map_err(|e| {
+                if e.kind == ErrorKind::LimitExceeded && e.key.is_none() {
+                    over_budget(doc, o.name.as_str(), node, e, options.budget)
+                } else {
+                    e
+                }
+            })?;
             outputs.push(CompiledOutput {
                 name: o.name.clone(),
                 program: Program {
@@ -150,8 +167,38 @@ fn nominal_range(doc: &Document, node: &NodeDef, depth: usize) -> [f64; 2] {
     }
 }
 
+/// The error for an output whose compile passed the per-sample budget at `at`'s node: the
+/// budget, the figure counted so far, and the whole output's upper-bound [`estimate`].
+fn over_budget(
+    doc: &Document,
+    output: &str,
+    root: &NodeDef,
+    at: GraphError,
+    budget: Budget,
+) -> GraphError {
+    let whole = estimate(doc, root);
+    let node = at.node.clone().unwrap_or_default();
+    GraphError::new(
+        ErrorKind::LimitExceeded,
+        format!(
+            "output '{output}' costs too much work per sample: an estimated {} units (the \
+             budget is {}); compiling passed the budget at node '{node}' ({})",
+            figure(whole.max(budget.sample_cost)),
+            figure(budget.sample_cost),
+            at.message
+        ),
+    )
+    .node(&root.name)
+}
+
 struct Compiler<'d> {
     doc: &'d Document,
+    index: &'d HashMap<&'d str, usize>,
+    budget: Budget,
+    /// Units of work per sample counted so far ([`crate::limits`]).
+    cost: f64,
+    /// Units of one-time work counted so far, over every output.
+    setup: &'d mut f64,
     ops: Vec<Op>,
     registers: u32,
     memo: HashMap<(String, PtReg), ValReg>,
@@ -184,6 +231,32 @@ impl<'d> Compiler<'d> {
             )
             .node(&node.name)
         })?;
+        let (setup, what) = limits::setup_cost(node);
+        if setup > 0.0 {
+            let key = if node.node_type == "fourier" {
+                "size"
+            } else {
+                "steps"
+            };
+            let span = node.param(key).map_or(&node.span, |p| p.value.span());
+            *self.setup += setup;
+            if *self.setup > self.budget.setup_cost {
+                return Err(GraphError::new(
+                    ErrorKind::LimitExceeded,
+                    format!(
+                        "{what} needs {} units of work to compile ({} in the document so \
+                         far); the budget is {}",
+                        figure(setup),
+                        figure(*self.setup),
+                        figure(self.budget.setup_cost)
+                    ),
+                )
+                .node(&node.name)
+                .key(key)
+                .at(&self.doc.source, span));
+            }
+        }
+        self.cost += limits::sample_extra(node);
         let seed = derive_seed(self.doc.seed, &node.name);
         let mut ctx = NodeCtx {
             c: self,
@@ -193,6 +266,13 @@ impl<'d> Compiler<'d> {
             seed,
         };
         let r = (spec.compile)(&mut ctx)?;
+        if self.cost > self.budget.sample_cost {
+            return Err(GraphError::new(
+                ErrorKind::LimitExceeded,
+                format!("{} units per sample counted", figure(self.cost)),
+            )
+            .node(&node.name));
+        }
         self.memo.insert(key, r);
         Ok(r)
     }
@@ -218,7 +298,8 @@ impl<'d> Compiler<'d> {
                 Ok(self.constant(&c))
             }
             Value::Ref(name, _) => {
-                let target = self.doc.node(name).ok_or_else(|| {
+                let target = self.index.get(name.as_str()).map(|&i| &self.doc.nodes[i]);
+                let target = target.ok_or_else(|| {
                     GraphError::new(
                         ErrorKind::DanglingReference,
                         format!("undefined node '{name}'"),
@@ -245,6 +326,7 @@ impl<'d> Compiler<'d> {
         };
         let mut value = [0.0; 3];
         value[..v.len()].copy_from_slice(v);
+        self.cost += 1.0;
         self.ops.push(Op::Const { dst, value });
         dst
     }
@@ -546,6 +628,7 @@ impl<'d> NodeCtx<'_, 'd> {
         if let Some((dst, r)) = rate {
             self.c.time_rate.insert(dst, r);
         }
+        self.c.cost += 1.0;
         self.c.ops.push(op);
     }
 

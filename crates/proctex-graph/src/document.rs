@@ -161,6 +161,17 @@ impl Document {
     pub fn node(&self, name: &str) -> Option<&NodeDef> {
         self.nodes.iter().find(|n| n.name == name)
     }
+    /// The position in [`Document::nodes`] of every named node, by name (the first of a
+    /// repeated name, as [`Document::node`] finds): lookups in constant time, for walks over
+    /// large documents.
+    #[must_use]
+    pub fn node_index(&self) -> std::collections::HashMap<&str, usize> {
+        let mut index = std::collections::HashMap::with_capacity(self.nodes.len());
+        for (i, n) in self.nodes.iter().enumerate() {
+            index.entry(n.name.as_str()).or_insert(i);
+        }
+        index
+    }
     /// The output called `name`.
     #[must_use]
     pub fn output(&self, name: &str) -> Option<&OutputDef> {

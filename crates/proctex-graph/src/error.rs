@@ -32,6 +32,9 @@ pub enum ErrorKind {
     InvalidValue,
     /// An output name that the document does not define.
     UnknownOutput,
+    /// The document is over one of the bounds of [`crate::limits`]: too many nodes, inputs
+    /// nested too deep, or more work per sample or while compiling than the budget allows.
+    LimitExceeded,
 }
 
 /// A graph error with its location.

@@ -37,6 +37,7 @@
 pub mod compile;
 pub mod document;
 pub mod error;
+pub mod limits;
 mod nodes;
 pub mod program;
 pub mod registry;
@@ -47,6 +48,7 @@ pub mod validate;
 pub use compile::{CompileOptions, CompiledOutput, Graph};
 pub use document::Document;
 pub use error::{ErrorKind, GraphError, Source};
+pub use limits::Budget;
 
 /// Parses a document from TOML or JSON text (JSON when the first non-blank character is
 /// `{`). `file` names the file in error messages.

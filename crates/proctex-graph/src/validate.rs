@@ -2,9 +2,12 @@
 //!
 //! Checks, in order: node types exist (the message lists the valid ones); keys are known
 //! (listing the valid keys); required keys are present; every value has its parameter's
-//! kind and lies in its range and is finite; references name existing nodes; references
-//! form no cycle; inputs get the type they need (a colour where a scalar is needed is an
-//! error); outputs name existing nodes. Errors carry file, line, column, node and key.
+//! kind and lies in its range and is finite; the document holds at most
+//! [`MAX_NODES`] nodes; references name existing nodes; references form no cycle; no chain
+//! of nested inputs is deeper than [`MAX_DEPTH`] (checked without recursion, so a
+//! document of any depth gets an error, never a stack overflow); inputs get the type they
+//! need (a colour where a scalar is needed is an error); outputs name existing nodes.
+//! Errors carry file, line, column, node and key.
 
 use std::collections::HashMap;
 
@@ -12,12 +15,208 @@ use proctex_textures::color::parse_hex;
 
 use crate::document::{Document, NodeDef, Value};
 use crate::error::{ErrorKind, GraphError, Span};
+use crate::limits::{MAX_DEPTH, MAX_NODES};
 use crate::registry::{self, DefaultValue, InputType, NodeSpec, OutputRule, ParamKind, ValueType};
 
 struct Checker<'d> {
     doc: &'d Document,
+    index: HashMap<&'d str, usize>,
     state: HashMap<&'d str, Option<ValueType>>,
     stack: Vec<&'d str>,
+}
+
+/// A reference from one node's input to a named node.
+struct Edge<'d> {
+    /// The node holding the input (an inline node's path for inputs inside it).
+    from: &'d str,
+    /// The input's key.
+    key: &'d str,
+    /// The referenced node.
+    to: &'d str,
+    /// Where the reference stands.
+    span: &'d Span,
+    /// Inline nodes between the named node and the reference (0: its own input).
+    nesting: usize,
+}
+
+/// The references of a named node's inputs (inside its inline nodes too, in the order
+/// type checking visits them), and the depth of its deepest inline node.
+fn edges<'d>(node: &'d NodeDef, nesting: usize, out: &mut Vec<Edge<'d>>) -> usize {
+    let Some(spec) = registry::find(&node.node_type) else {
+        return nesting;
+    };
+    let mut deepest = nesting;
+    for ps in spec.params {
+        if !matches!(ps.kind, ParamKind::Input(_)) {
+            continue;
+        }
+        match node.param(ps.name).map(|p| &p.value) {
+            Some(Value::Ref(r, span)) => out.push(Edge {
+                from: &node.name,
+                key: ps.name,
+                to: r,
+                span,
+                nesting,
+            }),
+            Some(Value::Node(inner)) => deepest = deepest.max(edges(inner, nesting + 1, out)),
+            _ => {}
+        }
+    }
+    deepest
+}
+
+/// Nodes in the document, named and inline.
+fn count_nodes(doc: &Document) -> usize {
+    fn inline(n: &NodeDef) -> usize {
+        n.params
+            .iter()
+            .map(|p| match &p.value {
+                Value::Node(inner) => 1 + inline(inner),
+                _ => 0,
+            })
+            .sum()
+    }
+    doc.nodes.iter().map(|n| 1 + inline(n)).sum()
+}
+
+/// The walk's state of a named node.
+enum Mark {
+    /// On the walk's stack.
+    Open,
+    /// Finished: the depth of its deepest chain of nested inputs (1: no node inputs).
+    Done(usize),
+}
+
+/// A named node on the walk's stack: its references, the next one to visit, and its depth
+/// so far.
+struct Frame<'d> {
+    node: usize,
+    edges: Vec<Edge<'d>>,
+    next: usize,
+    depth: usize,
+}
+
+impl<'d> Checker<'d> {
+    /// The reference structure, without recursion over references (so any depth is safe):
+    /// the node count is at most [`MAX_NODES`], references form no cycle, and no chain of
+    /// nested inputs is deeper than [`MAX_DEPTH`]. A depth-first walk with an explicit
+    /// stack, visiting nodes and inputs in the order type checking does, so a cycle is
+    /// reported as type checking would.
+    fn structure(&self) -> Result<(), GraphError> {
+        let count = count_nodes(self.doc);
+        if count > MAX_NODES {
+            return Err(GraphError::new(
+                ErrorKind::LimitExceeded,
+                format!(
+                    "the document has {count} nodes; the limit is {MAX_NODES} (named and inline)"
+                ),
+            )
+            .at(&self.doc.source, &self.doc.nodes[0].span));
+        }
+        let nodes = &self.doc.nodes;
+        let mut mark: Vec<Option<Mark>> = (0..nodes.len()).map(|_| None).collect();
+        let open = |i: usize, mark: &mut Vec<Option<Mark>>| {
+            let mut out = Vec::new();
+            let depth = edges(&nodes[i], 0, &mut out) + 1;
+            mark[i] = Some(Mark::Open);
+            Frame {
+                node: i,
+                edges: out,
+                next: 0,
+                depth,
+            }
+        };
+        for root in 0..nodes.len() {
+            if mark[root].is_some() {
+                continue;
+            }
+            let mut stack = vec![open(root, &mut mark)];
+            while let Some(top) = stack.last_mut() {
+                if top.next == top.edges.len() {
+                    let done = stack.pop().expect("the stack is not empty");
+                    mark[done.node] = Some(Mark::Done(done.depth));
+                    if let Some(parent) = stack.last_mut() {
+                        let e = &parent.edges[parent.next - 1];
+                        parent.depth = parent.depth.max(e.nesting + 1 + done.depth);
+                    }
+                    continue;
+                }
+                let e = &top.edges[top.next];
+                let (from, key, target, span, nesting) = (e.from, e.key, e.to, e.span, e.nesting);
+                top.next += 1;
+                let Some(&to) = self.index.get(target) else {
+                    return Err(self.err(
+                        ErrorKind::DanglingReference,
+                        format!("reference to undefined node '{target}'"),
+                        from,
+                        Some(key),
+                        span,
+                    ));
+                };
+                match mark[to] {
+                    Some(Mark::Done(d)) => top.depth = top.depth.max(nesting + 1 + d),
+                    Some(Mark::Open) => {
+                        let start = stack.iter().position(|f| f.node == to).unwrap_or(0);
+                        let mut cycle: Vec<&str> = stack[start..]
+                            .iter()
+                            .map(|f| nodes[f.node].name.as_str())
+                            .collect();
+                        cycle.push(&nodes[to].name);
+                        return Err(self.err(
+                            ErrorKind::Cycle,
+                            format!("reference cycle: {}", cycle.join(" -> ")),
+                            from,
+                            Some(key),
+                            span,
+                        ));
+                    }
+                    None => {
+                        let frame = open(to, &mut mark);
+                        stack.push(frame);
+                    }
+                }
+            }
+        }
+        let depth = |i: usize| match mark[i] {
+            Some(Mark::Done(d)) => d,
+            _ => 0,
+        };
+        let Some(deepest) = (0..nodes.len()).max_by_key(|&i| (depth(i), std::cmp::Reverse(i)))
+        else {
+            return Ok(());
+        };
+        if depth(deepest) <= MAX_DEPTH {
+            return Ok(());
+        }
+        // The chain: from the deepest node, follow the reference to the deepest input.
+        let mut chain = vec![nodes[deepest].name.as_str()];
+        let mut at = deepest;
+        while chain.len() < 4 {
+            let mut out = Vec::new();
+            edges(&nodes[at], 0, &mut out);
+            let Some(next) = out
+                .iter()
+                .filter_map(|e| self.index.get(e.to).copied())
+                .max_by_key(|&i| depth(i))
+            else {
+                break;
+            };
+            chain.push(&nodes[next].name);
+            at = next;
+        }
+        let node = &nodes[deepest];
+        Err(self.err(
+            ErrorKind::LimitExceeded,
+            format!(
+                "its inputs nest {} nodes deep ({} -> …); the limit is {MAX_DEPTH}",
+                depth(deepest),
+                chain.join(" -> ")
+            ),
+            &node.name,
+            None,
+            &node.span,
+        ))
+    }
 }
 
 impl<'d> Checker<'d> {
@@ -381,15 +580,19 @@ impl<'d> Checker<'d> {
             }
             None => {}
         }
-        let node = self.doc.node(name).ok_or_else(|| {
-            self.err(
-                ErrorKind::DanglingReference,
-                format!("reference to undefined node '{name}'"),
-                from.0,
-                Some(from.1),
-                from.2,
-            )
-        })?;
+        let node = self
+            .index
+            .get(name)
+            .map(|&i| &self.doc.nodes[i])
+            .ok_or_else(|| {
+                self.err(
+                    ErrorKind::DanglingReference,
+                    format!("reference to undefined node '{name}'"),
+                    from.0,
+                    Some(from.1),
+                    from.2,
+                )
+            })?;
         self.state.insert(name, None);
         self.stack.push(name);
         let t = self.node_type(node)?;
@@ -445,17 +648,19 @@ impl<'d> Checker<'d> {
 pub fn validate(doc: &Document) -> Result<HashMap<String, ValueType>, GraphError> {
     let mut c = Checker {
         doc,
+        index: doc.node_index(),
         state: HashMap::new(),
         stack: Vec::new(),
     };
     for n in &doc.nodes {
         c.check_node(n)?;
     }
+    c.structure()?;
     for n in &doc.nodes {
         c.named_type(&n.name, (&n.name, "type", &n.span))?;
     }
     for o in &doc.outputs {
-        if doc.node(&o.node).is_none() {
+        if !c.index.contains_key(o.node.as_str()) {
             return Err(GraphError::new(
                 ErrorKind::DanglingReference,
                 format!("output '{}' names undefined node '{}'", o.name, o.node),

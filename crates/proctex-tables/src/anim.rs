@@ -1,9 +1,11 @@
 //! Animation writers: animated GIF, animated PNG (APNG) and numbered PNG frame sequences.
 //!
 //! Every writer takes the frames as row-major RGB8 buffers (`width · height · 3` bytes, top
-//! row first) and a frame rate. Nothing is written until every frame has been checked, and
-//! each file is first written to a temporary file in the target folder, then renamed over the
-//! target: a reader never sees a partial file, and a failed write leaves nothing behind.
+//! row first) and a frame rate: all at once as a slice, or one at a time from a producer
+//! ([`write_animation_streamed`]), encoded as they come so that memory holds one frame.
+//! The size and options are checked before anything is written, and each file is first
+//! written to a temporary file in the target folder, then renamed over the target: a reader
+//! never sees a partial file, and a failed write leaves nothing behind.
 //!
 //! # Timing
 //! - GIF stores a delay per frame in hundredths of a second. Frame `i` gets
@@ -120,6 +122,13 @@ pub enum AnimError {
     Gif(gif::EncodingError),
     /// The PNG encoder failed.
     Png(png::EncodingError),
+    /// The producer of a streamed frame failed ([`write_animation_streamed`]).
+    Frame {
+        /// Index of the frame.
+        index: usize,
+        /// What went wrong.
+        message: String,
+    },
 }
 
 impl fmt::Display for AnimError {
@@ -145,6 +154,7 @@ impl fmt::Display for AnimError {
             AnimError::Io(e) => write!(f, "i/o error: {e}"),
             AnimError::Gif(e) => write!(f, "GIF encoding failed: {e}"),
             AnimError::Png(e) => write!(f, "PNG encoding failed: {e}"),
+            AnimError::Frame { index, message } => write!(f, "frame {index}: {message}"),
         }
     }
 }
@@ -178,14 +188,16 @@ impl From<png::EncodingError> for AnimError {
     }
 }
 
-fn validate<F: AsRef<[u8]>>(
+/// Checks the size, frame count and options of an animation of `count` frames, and
+/// returns the length of one RGB8 frame.
+fn validate_header(
     width: u32,
     height: u32,
-    frames: &[F],
+    count: usize,
     opts: &AnimOptions,
     max_side: u32,
-) -> Result<(), AnimError> {
-    if frames.is_empty() {
+) -> Result<usize, AnimError> {
+    if count == 0 {
         return Err(AnimError::NoFrames);
     }
     if width == 0 || height == 0 || width > max_side || height > max_side {
@@ -195,16 +207,6 @@ fn validate<F: AsRef<[u8]>>(
         .checked_mul(height as usize)
         .and_then(|n| n.checked_mul(3))
         .ok_or(AnimError::Dimensions { width, height })?;
-    for (index, fr) in frames.iter().enumerate() {
-        let found = fr.as_ref().len();
-        if found != expected {
-            return Err(AnimError::FrameSize {
-                index,
-                expected,
-                found,
-            });
-        }
-    }
     if !(opts.fps.is_finite() && (0.1..=1000.0).contains(&opts.fps)) {
         return Err(AnimError::Fps(opts.fps));
     }
@@ -216,7 +218,48 @@ fn validate<F: AsRef<[u8]>>(
             return Err(AnimError::Option("NeuQuant speed must be in 1..=30"));
         }
     }
+    Ok(expected)
+}
+
+/// Checks one produced frame's length.
+fn check_frame(index: usize, frame: &[u8], expected: usize) -> Result<(), AnimError> {
+    if frame.len() != expected {
+        return Err(AnimError::FrameSize {
+            index,
+            expected,
+            found: frame.len(),
+        });
+    }
     Ok(())
+}
+
+fn validate<F: AsRef<[u8]>>(
+    width: u32,
+    height: u32,
+    frames: &[F],
+    opts: &AnimOptions,
+    max_side: u32,
+) -> Result<(), AnimError> {
+    let expected = validate_header(width, height, frames.len(), opts, max_side)?;
+    for (index, fr) in frames.iter().enumerate() {
+        check_frame(index, fr.as_ref(), expected)?;
+    }
+    Ok(())
+}
+
+/// Produces frame `index` (RGB8, `width · height · 3` bytes) into the buffer, which holds
+/// the previous frame's bytes (or nothing) and may be reused.
+pub type Produce<'a> = dyn FnMut(usize, &mut Vec<u8>) -> Result<(), AnimError> + 'a;
+
+/// A producer that copies frames from a slice.
+fn from_slice<F: AsRef<[u8]>>(
+    frames: &[F],
+) -> impl FnMut(usize, &mut Vec<u8>) -> Result<(), AnimError> + '_ {
+    move |i, buf| {
+        buf.clear();
+        buf.extend_from_slice(frames[i].as_ref());
+        Ok(())
+    }
 }
 
 /// GIF delay of frame `i` in centiseconds (cumulative rounding, at least 1).
@@ -312,6 +355,28 @@ pub fn write_gif<F: AsRef<[u8]>>(
     opts: &AnimOptions,
 ) -> Result<(), AnimError> {
     validate(width, height, frames, opts, u32::from(u16::MAX))?;
+    gif_stream(
+        path,
+        width,
+        height,
+        frames.len(),
+        opts,
+        &mut from_slice(frames),
+    )
+}
+
+/// Writes `count` frames from `produce` as an animated GIF at `path`, one frame in memory
+/// at a time. The options are checked before anything is written; a frame of the wrong
+/// size or an error of `produce` stops the write and leaves no file.
+fn gif_stream(
+    path: &Path,
+    width: u32,
+    height: u32,
+    count: usize,
+    opts: &AnimOptions,
+    produce: &mut Produce<'_>,
+) -> Result<(), AnimError> {
+    let expected = validate_header(width, height, count, opts, u32::from(u16::MAX))?;
     let (w, h) = (width as u16, height as u16);
     write_atomically(path, |out| {
         let global = match opts.quantizer {
@@ -324,16 +389,18 @@ pub fn write_gif<F: AsRef<[u8]>>(
             // The NETSCAPE loop count is the number of repeats after the first play.
             Loop::Times(n) => gif::Repeat::Finite(n - 1),
         })?;
-        for (i, fr) in frames.iter().enumerate() {
-            let rgb = fr.as_ref();
+        let mut rgb = Vec::new();
+        for i in 0..count {
+            produce(i, &mut rgb)?;
+            check_frame(i, &rgb, expected)?;
             let mut frame = match opts.quantizer {
                 Quantizer::NeuQuant { speed } => {
-                    gif::Frame::from_rgb_speed(w, h, rgb, i32::from(speed))
+                    gif::Frame::from_rgb_speed(w, h, &rgb, i32::from(speed))
                 }
                 Quantizer::WebSafe => gif::Frame {
                     width: w,
                     height: h,
-                    buffer: websafe_indices(rgb).into(),
+                    buffer: websafe_indices(&rgb).into(),
                     ..gif::Frame::default()
                 },
             };
@@ -345,18 +412,21 @@ pub fn write_gif<F: AsRef<[u8]>>(
     })
 }
 
-fn png_frames<F: AsRef<[u8]>>(
+/// Encodes `count` frames from `produce` as a PNG (one frame, `opts` `None`) or an APNG.
+fn png_frames(
     out: &mut BufWriter<File>,
     width: u32,
     height: u32,
-    frames: &[F],
+    count: usize,
     opts: Option<&AnimOptions>,
+    produce: &mut Produce<'_>,
 ) -> Result<(), AnimError> {
+    let expected = (width as usize) * (height as usize) * 3;
     let mut enc = png::Encoder::new(out, width, height);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     if let Some(opts) = opts {
-        let n = u32::try_from(frames.len()).map_err(|_| AnimError::Option("too many frames"))?;
+        let n = u32::try_from(count).map_err(|_| AnimError::Option("too many frames"))?;
         let plays = match opts.looping {
             Loop::Infinite => 0,
             Loop::Times(t) => u32::from(t),
@@ -366,8 +436,11 @@ fn png_frames<F: AsRef<[u8]>>(
         enc.set_frame_delay(num, den)?;
     }
     let mut writer = enc.write_header()?;
-    for fr in frames {
-        writer.write_image_data(fr.as_ref())?;
+    let mut rgb = Vec::new();
+    for i in 0..count {
+        produce(i, &mut rgb)?;
+        check_frame(i, &rgb, expected)?;
+        writer.write_image_data(&rgb)?;
     }
     writer.finish()?;
     Ok(())
@@ -386,8 +459,27 @@ pub fn write_apng<F: AsRef<[u8]>>(
     opts: &AnimOptions,
 ) -> Result<(), AnimError> {
     validate(width, height, frames, opts, i32::MAX as u32)?;
+    apng_stream(
+        path,
+        width,
+        height,
+        frames.len(),
+        opts,
+        &mut from_slice(frames),
+    )
+}
+
+fn apng_stream(
+    path: &Path,
+    width: u32,
+    height: u32,
+    count: usize,
+    opts: &AnimOptions,
+    produce: &mut Produce<'_>,
+) -> Result<(), AnimError> {
+    validate_header(width, height, count, opts, i32::MAX as u32)?;
     write_atomically(path, |out| {
-        png_frames(out, width, height, frames, Some(opts))
+        png_frames(out, width, height, count, Some(opts), produce)
     })
 }
 
@@ -406,19 +498,39 @@ pub fn write_frame_sequence<F: AsRef<[u8]>>(
     opts: &AnimOptions,
 ) -> Result<Vec<PathBuf>, AnimError> {
     validate(width, height, frames, opts, i32::MAX as u32)?;
+    sequence_stream(
+        dir,
+        width,
+        height,
+        frames.len(),
+        opts,
+        &mut from_slice(frames),
+    )
+}
+
+fn sequence_stream(
+    dir: &Path,
+    width: u32,
+    height: u32,
+    count: usize,
+    opts: &AnimOptions,
+    produce: &mut Produce<'_>,
+) -> Result<Vec<PathBuf>, AnimError> {
+    validate_header(width, height, count, opts, i32::MAX as u32)?;
     fs::create_dir_all(dir)?;
-    let digits = frames
-        .len()
-        .saturating_sub(1)
-        .max(1)
-        .to_string()
-        .len()
-        .max(4);
-    let mut paths = Vec::with_capacity(frames.len());
-    for (i, fr) in frames.iter().enumerate() {
+    let digits = count.saturating_sub(1).max(1).to_string().len().max(4);
+    let mut paths = Vec::with_capacity(count);
+    let mut rgb = Vec::new();
+    for i in 0..count {
+        produce(i, &mut rgb)?;
         let path = dir.join(format!("frame_{i:0digits$}.png"));
+        let frame = rgb.as_slice();
         write_atomically(&path, |out| {
-            png_frames(out, width, height, &[fr.as_ref()], None)
+            png_frames(out, width, height, 1, None, &mut |_, buf: &mut Vec<u8>| {
+                buf.clear();
+                buf.extend_from_slice(frame);
+                Ok(())
+            })
         })?;
         paths.push(path);
     }
@@ -438,13 +550,49 @@ pub fn write_animation<F: AsRef<[u8]>>(
     frames: &[F],
     opts: &AnimOptions,
 ) -> Result<(), AnimError> {
-    let ext = path
-        .extension()
+    validate(width, height, frames, opts, max_side(path))?;
+    write_animation_streamed(
+        path,
+        width,
+        height,
+        frames.len(),
+        opts,
+        &mut from_slice(frames),
+    )
+}
+
+/// The largest side the format chosen for `path` stores.
+fn max_side(path: &Path) -> u32 {
+    match extension(path).as_deref() {
+        Some("gif") => u32::from(u16::MAX),
+        _ => i32::MAX as u32,
+    }
+}
+
+fn extension(path: &Path) -> Option<String> {
+    path.extension()
         .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match ext.as_deref() {
-        Some("gif") => write_gif(path, width, height, frames, opts),
-        Some("png" | "apng") => write_apng(path, width, height, frames, opts),
-        _ => write_frame_sequence(path, width, height, frames, opts).map(|_| ()),
+        .map(str::to_ascii_lowercase)
+}
+
+/// As [`write_animation`], with `count` frames made one at a time by `produce` (frame `i`
+/// into the buffer it is given) and encoded as they come, so memory holds one frame, not
+/// the whole animation. The size and options are checked before `produce` is first called.
+///
+/// # Errors
+/// As [`write_animation`]; an error returned by `produce` stops the write, leaving no file
+/// (for a frame folder: the frames already written stay).
+pub fn write_animation_streamed(
+    path: &Path,
+    width: u32,
+    height: u32,
+    count: usize,
+    opts: &AnimOptions,
+    produce: &mut Produce<'_>,
+) -> Result<(), AnimError> {
+    match extension(path).as_deref() {
+        Some("gif") => gif_stream(path, width, height, count, opts, produce),
+        Some("png" | "apng") => apng_stream(path, width, height, count, opts, produce),
+        _ => sequence_stream(path, width, height, count, opts, produce).map(|_| ()),
     }
 }

@@ -396,8 +396,9 @@ pub fn write_exr(path: &Path, r: RasterRef<'_>) -> Result<(), WriteError> {
     let (w, c, d) = (r.width, r.channels, r.data);
     let at = move |p: Vec2<usize>, k: usize| d[(p.1 * w + p.0) * c + k];
     let size = (r.width, r.height);
-    // Encode into memory first (the EXR writer needs `Seek`), then stream to the file.
-    let mut buf = std::io::Cursor::new(Vec::new());
+    // Encoded straight into the (seekable) buffered temporary file: no copy of the encoded
+    // image in memory.
+    let buf = file.writer();
     let result = match c {
         1 => Image::from_channels(
             size,
@@ -406,7 +407,7 @@ pub fn write_exr(path: &Path, r: RasterRef<'_>) -> Result<(), WriteError> {
                 .with_pixel_fn(move |p| (at(p, 0),)),
         )
         .write()
-        .to_buffered(&mut buf),
+        .to_buffered(&mut *buf),
         2 => Image::from_channels(
             size,
             SpecificChannels::build()
@@ -415,30 +416,24 @@ pub fn write_exr(path: &Path, r: RasterRef<'_>) -> Result<(), WriteError> {
                 .with_pixel_fn(move |p| (at(p, 0), at(p, 1))),
         )
         .write()
-        .to_buffered(&mut buf),
+        .to_buffered(&mut *buf),
         3 => Image::from_channels(
             size,
             SpecificChannels::rgb(move |p: Vec2<usize>| (at(p, 0), at(p, 1), at(p, 2))),
         )
         .write()
-        .to_buffered(&mut buf),
+        .to_buffered(&mut *buf),
         _ => Image::from_channels(
             size,
             SpecificChannels::rgba(move |p: Vec2<usize>| (at(p, 0), at(p, 1), at(p, 2), at(p, 3))),
         )
         .write()
-        .to_buffered(&mut buf),
+        .to_buffered(&mut *buf),
     };
     result.map_err(|e| WriteError::Encode {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
-    file.writer()
-        .write_all(buf.get_ref())
-        .map_err(|e| WriteError::Io {
-            path: path.to_path_buf(),
-            source: e,
-        })?;
     file.commit()
 }
 

@@ -12,12 +12,12 @@
 use std::path::Path;
 
 use proctex_graph::render::to_display;
-use proctex_graph::{CompileOptions, Document, Graph};
-use proctex_tables::anim::{write_animation, AnimOptions};
+use proctex_graph::{Budget, CompileOptions, CompiledOutput, Document, Graph};
+use proctex_tables::anim::{write_animation_streamed, AnimError, AnimOptions};
 use proctex_tables::color_space::linear_to_srgb;
 use proctex_tables::write::Depth;
 
-use crate::output::{render_output, Error, RenderOptions};
+use crate::output::{check_size, render_output, Error, RenderOptions};
 
 /// How to animate.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,6 +38,8 @@ pub struct AnimateOptions {
     pub threads: Option<usize>,
     /// The z of the slice through a 3D field.
     pub z: f32,
+    /// The work limits of the compile ([`proctex_graph::limits`]).
+    pub budget: Budget,
 }
 
 impl Default for AnimateOptions {
@@ -51,6 +53,7 @@ impl Default for AnimateOptions {
             output: None,
             threads: None,
             z: 0.0,
+            budget: Budget::DEFAULT,
         }
     }
 }
@@ -62,12 +65,22 @@ pub fn frame_time(k: usize, fps: f32) -> f32 {
 }
 
 /// Compiles `doc` for an animation: with `loop_period`, every lattice noise periodic in
-/// time with that period.
+/// time with that period (default work limits).
 pub fn compile(doc: &Document, loop_period: Option<f32>) -> Result<Graph, Error> {
+    compile_within(doc, loop_period, Budget::DEFAULT)
+}
+
+/// As [`compile`], within `budget` ([`proctex_graph::limits`]).
+pub fn compile_within(
+    doc: &Document,
+    loop_period: Option<f32>,
+    budget: Budget,
+) -> Result<Graph, Error> {
     Ok(Graph::compile_with(
         doc,
         &CompileOptions {
             loop_time: loop_period,
+            budget,
             ..Default::default()
         },
     )?)
@@ -91,37 +104,53 @@ fn check(opts: &AnimateOptions) -> Result<(), Error> {
     Ok(())
 }
 
+/// Renders frame `k` of `output` as RGB8 into `rgb` (sRGB for colours, linear grey for
+/// scalars mapped through the output's range).
+fn render_frame(
+    output: &CompiledOutput,
+    opts: &AnimateOptions,
+    k: usize,
+    rgb: &mut Vec<u8>,
+) -> Result<(), Error> {
+    let ro = RenderOptions {
+        width: opts.width,
+        height: opts.height,
+        threads: opts.threads,
+        tile: 64,
+        z: opts.z,
+        t: frame_time(k, opts.fps),
+        depth: Depth::Eight,
+    };
+    let raster = to_display(output, render_output(output, &ro, &|_, _| {})?);
+    let colour = raster.channels == 3;
+    rgb.clear();
+    rgb.reserve(raster.width * raster.height * 3);
+    for px in raster.data.chunks_exact(raster.channels) {
+        for c in 0..3 {
+            let v = px[if colour { c } else { 0 }];
+            let v = if colour { linear_to_srgb(v) } else { v };
+            rgb.push((v.clamp(0.0, 1.0) * 255.0).round() as u8);
+        }
+    }
+    Ok(())
+}
+
 /// Renders the frames as RGB8 (sRGB for colours, linear grey for scalars mapped through the
-/// output's range); `progress(done, total)` after each frame.
+/// output's range); `progress(done, total)` after each frame. Holds every frame in memory:
+/// [`animate`] streams them to the file instead.
 pub fn render_frames(
     doc: &Document,
     opts: &AnimateOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<Vec<u8>>, Error> {
     check(opts)?;
-    let graph = compile(doc, opts.loop_period)?;
+    check_size(opts.width, opts.height, 3, Depth::Eight)?;
+    let graph = compile_within(doc, opts.loop_period, opts.budget)?;
     let output = graph.output(opts.output.as_deref())?;
     let mut frames = Vec::with_capacity(opts.frames);
     for k in 0..opts.frames {
-        let ro = RenderOptions {
-            width: opts.width,
-            height: opts.height,
-            threads: opts.threads,
-            tile: 64,
-            z: opts.z,
-            t: frame_time(k, opts.fps),
-            depth: Depth::Eight,
-        };
-        let raster = to_display(output, render_output(output, &ro, &|_, _| {})?);
-        let colour = raster.channels == 3;
-        let mut rgb = Vec::with_capacity(raster.width * raster.height * 3);
-        for px in raster.data.chunks_exact(raster.channels) {
-            for c in 0..3 {
-                let v = px[if colour { c } else { 0 }];
-                let v = if colour { linear_to_srgb(v) } else { v };
-                rgb.push((v.clamp(0.0, 1.0) * 255.0).round() as u8);
-            }
-        }
+        let mut rgb = Vec::new();
+        render_frame(output, opts, k, &mut rgb)?;
         frames.push(rgb);
         progress(k + 1, opts.frames);
     }
@@ -129,15 +158,43 @@ pub fn render_frames(
 }
 
 /// Renders and writes an animation to `path`: `.gif`, `.png`/`.apng` (APNG), or a folder
-/// of `frame_NNNN.png` files for any other path (a path ending in `/`).
+/// of `frame_NNNN.png` files for any other path (a path ending in `/`). Frames are rendered
+/// one at a time and encoded as they come, so memory holds one frame (its float render and
+/// its RGB8 bytes) whatever the frame count; a failed frame leaves no file.
 pub fn animate(
     doc: &Document,
     path: &Path,
     opts: &AnimateOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<(), Error> {
-    let frames = render_frames(doc, opts, progress)?;
+    check(opts)?;
+    check_size(opts.width, opts.height, 3, Depth::Eight)?;
+    let graph = compile_within(doc, opts.loop_period, opts.budget)?;
+    let output = graph.output(opts.output.as_deref())?;
     let anim = AnimOptions::with_fps(opts.fps);
-    write_animation(path, opts.width as u32, opts.height as u32, &frames, &anim)
-        .map_err(|e| Error::Size(format!("cannot write '{}': {e}", path.display())))
+    let mut failed = None;
+    let written = write_animation_streamed(
+        path,
+        opts.width as u32,
+        opts.height as u32,
+        opts.frames,
+        &anim,
+        &mut |k, rgb| {
+            render_frame(output, opts, k, rgb).map_err(|e| {
+                let message = e.to_string();
+                failed = Some(e);
+                AnimError::Frame { index: k, message }
+            })?;
+            progress(k + 1, opts.frames);
+            Ok(())
+        },
+    );
+    match (written, failed) {
+        (Ok(()), _) => Ok(()),
+        (Err(_), Some(e)) => Err(e),
+        (Err(e), None) => Err(Error::Size(format!(
+            "cannot write '{}': {e}",
+            path.display()
+        ))),
+    }
 }

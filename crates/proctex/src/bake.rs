@@ -35,7 +35,7 @@
 use std::path::{Path, PathBuf};
 
 use proctex_graph::render::{to_display, Raster};
-use proctex_graph::{CompileOptions, CompiledOutput, Document, Graph};
+use proctex_graph::{Budget, CompileOptions, CompiledOutput, Document, Graph};
 use proctex_tables::color_space::ColorSpace;
 use proctex_tables::write::{write_image, Depth, RasterRef, WriteOptions};
 use proctex_tables::{Table, Wrap, WrapMode};
@@ -76,6 +76,8 @@ pub struct BakeOptions {
     pub threads: Option<usize>,
     /// The height map's format.
     pub height_format: HeightFormat,
+    /// The work limits of the compile ([`proctex_graph::limits`]).
+    pub budget: Budget,
 }
 
 impl Default for BakeOptions {
@@ -87,6 +89,7 @@ impl Default for BakeOptions {
             strength: DEFAULT_STRENGTH,
             threads: None,
             height_format: HeightFormat::Png16,
+            budget: Budget::DEFAULT,
         }
     }
 }
@@ -176,6 +179,7 @@ pub fn bake_document(
         doc,
         &CompileOptions {
             tileable: opts.tileable,
+            budget: opts.budget,
             ..Default::default()
         },
     )?;

@@ -50,6 +50,14 @@ pub enum PreviewError {
     Caustics(CausticsError),
     /// Samples per pixel is not a positive square.
     Samples(usize),
+    /// The image would take more camera samples than the limit
+    /// ([`PreviewSettings::max_samples`]).
+    TooManySamples {
+        /// Width × height × samples per pixel.
+        samples: u64,
+        /// The limit.
+        limit: u64,
+    },
     /// The image could not be written.
     Write(WriteError),
 }
@@ -70,6 +78,11 @@ impl fmt::Display for PreviewError {
             PreviewError::Samples(n) => write!(
                 f,
                 "samples per pixel must be a positive square (1, 4, 9, 16, …), got {n}"
+            ),
+            PreviewError::TooManySamples { samples, limit } => write!(
+                f,
+                "the preview would trace {samples} camera samples (width × height × samples per \
+                 pixel); the limit is {limit}"
             ),
             PreviewError::Write(e) => e.fmt(f),
         }
@@ -141,7 +154,14 @@ pub struct PreviewSettings {
     pub threads: Option<usize>,
     /// Remove the lights and light with white ambient: pixels show the material colour.
     pub unlit: bool,
+    /// The most camera samples (width × height × samples per pixel) a render may trace,
+    /// checked before any work: [`MAX_PREVIEW_SAMPLES`] by default.
+    pub max_samples: u64,
 }
+
+/// The default limit of camera samples of one preview: 2²⁶ (a 4096² image at 4 samples per
+/// pixel, or 1024² at 64), minutes of tracing on one core at the most.
+pub const MAX_PREVIEW_SAMPLES: u64 = 1 << 26;
 
 impl Default for PreviewSettings {
     fn default() -> Self {
@@ -151,6 +171,7 @@ impl Default for PreviewSettings {
             spp: 4,
             threads: None,
             unlit: false,
+            max_samples: MAX_PREVIEW_SAMPLES,
         }
     }
 }
@@ -218,9 +239,22 @@ pub fn graph_preview_scene(material: &GraphMaterial, object: &PreviewObject, unl
     scene
 }
 
+/// Refuses a render of `width × height` pixels at `n²` samples per pixel over `limit`.
+fn check_samples(width: usize, height: usize, n: usize, limit: u64) -> Result<(), PreviewError> {
+    let samples = (width as u128) * (height as u128) * (n as u128) * (n as u128);
+    if samples > u128::from(limit) {
+        return Err(PreviewError::TooManySamples {
+            samples: u64::try_from(samples).unwrap_or(u64::MAX),
+            limit,
+        });
+    }
+    Ok(())
+}
+
 /// Render options for `settings`.
 fn render_options(settings: &PreviewSettings) -> Result<RenderOptions, PreviewError> {
     let n = samples_per_axis(settings.spp)?;
+    check_samples(settings.width, settings.height, n, settings.max_samples)?;
     let mut ro = RenderOptions::new(settings.width, settings.height);
     if n > 1 {
         ro = ro.with_samples(n);
@@ -232,7 +266,7 @@ fn render_options(settings: &PreviewSettings) -> Result<RenderOptions, PreviewEr
 /// Renders the preview of `material` on `object`.
 ///
 /// # Errors
-/// [`PreviewError::Samples`] or [`PreviewError::Render`].
+/// [`PreviewError::Samples`], [`PreviewError::TooManySamples`] or [`PreviewError::Render`].
 pub fn render_preview(
     material: &GraphMaterial,
     object: &PreviewObject,
@@ -260,7 +294,7 @@ pub fn load_graph_scene(
 /// `[render]` table does not set them (`samples` there is per axis).
 ///
 /// # Errors
-/// [`PreviewError::Samples`] or [`PreviewError::Render`].
+/// [`PreviewError::Samples`], [`PreviewError::TooManySamples`] or [`PreviewError::Render`].
 pub fn render_scene_file(
     file: &SceneFile,
     settings: &PreviewSettings,
@@ -280,6 +314,12 @@ pub fn render_scene_file(
             }
         };
     }
+    check_samples(
+        ro.width,
+        ro.height,
+        ro.samples_per_axis.max(1),
+        settings.max_samples,
+    )?;
     let mut scene = file.scene.clone();
     if settings.unlit {
         scene.lights.clear();

@@ -292,3 +292,81 @@ fn validate_and_nodes() {
     );
     assert_clean_failure(&proctex(&["nodes", "fractl"]), "unknown node type 'fractl'");
 }
+
+/// A chain `n0 → n1 → … → n{len−1}` of `abs` nodes ending in a Perlin noise.
+fn chain_document(len: usize) -> String {
+    let mut s = String::from("format = \"proctex/1\"\n\n[outputs.out]\nnode = \"n0\"\n");
+    for i in 0..len - 1 {
+        s.push_str(&format!(
+            "\n[nodes.n{i}]\ntype = \"{}\"\nsource = {{ ref = \"n{}\" }}\n",
+            if i % 2 == 0 { "abs" } else { "fractal" },
+            i + 1
+        ));
+    }
+    s.push_str(&format!("\n[nodes.n{}]\ntype = \"perlin\"\n", len - 1));
+    s
+}
+
+#[test]
+fn a_chain_twenty_thousand_deep_fails_cleanly_in_validate_and_render() {
+    let dir = tempfile::tempdir().unwrap();
+    let doc = dir.path().join("deep.toml");
+    std::fs::write(&doc, chain_document(20_001)).unwrap();
+    let doc = doc.to_str().unwrap();
+    let o = proctex(&["validate", doc]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_clean_failure(&o, "node 'n0': its inputs nest 20001 nodes deep");
+    assert_clean_failure(&o, "the limit is 256");
+    let out = dir.path().join("deep.png");
+    let o = proctex(&["render", doc, "-o", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_clean_failure(&o, "nodes deep");
+    assert_eq!(files_in(dir.path()), vec!["deep.toml"]);
+}
+
+#[test]
+fn work_over_the_budget_is_refused_and_the_budget_flag_raises_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let doc = dir.path().join("triple.toml");
+    let mut text = String::from("format = \"proctex/1\"\n\n[outputs.out]\nnode = \"f0\"\n");
+    for (i, src) in ["f1", "f2", "base"].iter().enumerate() {
+        text.push_str(&format!(
+            "\n[nodes.f{i}]\ntype = \"fractal\"\noctaves = 24\nsource = {{ ref = \"{src}\" }}\n"
+        ));
+    }
+    text.push_str("\n[nodes.base]\ntype = \"perlin\"\n");
+    std::fs::write(&doc, text).unwrap();
+    let doc = doc.to_str().unwrap();
+    let out = dir.path().join("t.png");
+    let out = out.to_str().unwrap();
+    let o = proctex(&["render", doc, "-o", out, "--size", "8", "--quiet"]);
+    assert_clean_failure(&o, "an estimated 43 273 units (the budget is 4 096)");
+    assert_clean_failure(&o, "--budget N multiplies the limits by N");
+    assert_eq!(files_in(dir.path()), vec!["triple.toml"]);
+    let o = proctex(&[
+        "render", doc, "-o", out, "--size", "8", "--quiet", "--budget", "16",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = proctex(&["validate", doc, "--budget", "0"]);
+    assert_eq!(o.status.code(), Some(2), "a usage error: {}", stderr(&o));
+}
+
+#[test]
+fn a_preview_with_millions_of_samples_per_pixel_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("p.png");
+    let o = proctex(&[
+        "preview",
+        "marble",
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "64",
+        "--spp",
+        "1000000",
+        "--quiet",
+    ]);
+    assert_clean_failure(&o, "the preview would trace 4096000000 camera samples");
+    assert_clean_failure(&o, "the limit is 67108864");
+    assert!(files_in(dir.path()).is_empty());
+}

@@ -35,3 +35,37 @@ fn every_preset_validates_round_trips_and_renders() {
         }
     }
 }
+
+#[test]
+fn every_preset_is_far_inside_the_default_budget() {
+    use proctex::graph::limits::{estimate, setup_cost};
+    use proctex::graph::Budget;
+    for p in PRESETS {
+        let doc = p.document().unwrap();
+        let graph = proctex::Graph::compile(&doc).unwrap();
+        for o in &doc.outputs {
+            let upper = estimate(&doc, doc.node(&o.node).unwrap());
+            assert!(
+                upper < Budget::DEFAULT.sample_cost / 20.0,
+                "{}.{}: {upper}",
+                p.name,
+                o.name
+            );
+            // The estimate made from the document is within a factor of three of the
+            // operations compiled.
+            let ops = graph.output(Some(&o.name)).unwrap().program.len() as f64;
+            assert!(
+                (ops / 3.0..=ops * 3.0).contains(&upper),
+                "{}.{}: {ops} operations, estimate {upper}",
+                p.name,
+                o.name
+            );
+        }
+        let setup: f64 = doc.nodes.iter().map(|n| setup_cost(n).0).sum();
+        assert!(
+            setup < Budget::DEFAULT.setup_cost / 100.0,
+            "{}: {setup}",
+            p.name
+        );
+    }
+}

@@ -72,6 +72,7 @@ fn solid_sphere_preview_equals_the_graph_at_the_hit_points() {
         spp: 1,
         threads: Some(1),
         unlit: true,
+        ..PreviewSettings::default()
     };
     let img = render_preview(&m, &PreviewObject::Sphere, &settings, None).unwrap();
     let pixels = sphere_pixels(n);
@@ -417,6 +418,7 @@ fn plane_card_with_uv_mapping_shows_the_unit_square() {
         spp: 1,
         threads: Some(2),
         unlit: true,
+        ..PreviewSettings::default()
     };
     let img = render_preview(&m, &PreviewObject::Plane, &settings, None).unwrap();
     let scene = graph_preview_scene(&m, &PreviewObject::Plane, true);

@@ -66,6 +66,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         output: args.output.clone(),
         threads: args.threads.map(|t| t as usize),
         z: args.z,
+        budget: super::budget(),
     };
     let bar = progress::bar(args.quiet, "frames");
     let r = animate(&doc, &args.out, &opts, &|done, total| {

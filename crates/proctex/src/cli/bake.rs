@@ -75,6 +75,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             HeightArg::Png => HeightFormat::Png16,
             HeightArg::Exr => HeightFormat::Exr,
         },
+        budget: super::budget(),
     };
     let bar = progress::bar(args.quiet, "tiles");
     let report = bake_document(&doc, &args.out, &opts, &|map, done, total| {

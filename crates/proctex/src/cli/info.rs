@@ -21,7 +21,7 @@ pub(crate) fn show(name: &str) -> Result<(), String> {
 
 pub(crate) fn validate(arg: &str) -> Result<(), String> {
     let doc = input::load(arg, None)?;
-    proctex::Graph::compile(&doc).map_err(|e| e.to_string())?;
+    input::compile_doc(&doc)?;
     let outputs: Vec<&str> = doc.outputs.iter().map(|o| o.name.as_str()).collect();
     println!(
         "ok: {arg}: {} nodes, outputs: {}",

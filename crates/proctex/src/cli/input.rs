@@ -39,6 +39,7 @@ pub(crate) fn compile(args: &GraphArgs) -> Result<(proctex::Graph, String), Stri
     let doc = load(&args.graph, args.seed)?;
     let options = proctex::graph::CompileOptions {
         tileable: args.tileable,
+        budget: super::budget(),
         ..Default::default()
     };
     let graph = proctex::Graph::compile_with(&doc, &options).map_err(|e| e.to_string())?;
@@ -48,4 +49,13 @@ pub(crate) fn compile(args: &GraphArgs) -> Result<(proctex::Graph, String), Stri
         .name
         .clone();
     Ok((graph, name))
+}
+
+/// Compiles `doc` with this run's work limits.
+pub(crate) fn compile_doc(doc: &Document) -> Result<proctex::Graph, String> {
+    let options = proctex::graph::CompileOptions {
+        budget: super::budget(),
+        ..Default::default()
+    };
+    proctex::Graph::compile_with(doc, &options).map_err(|e| e.to_string())
 }

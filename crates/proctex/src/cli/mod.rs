@@ -22,6 +22,35 @@ use clap::{Parser, Subcommand};
 pub(crate) struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Multiply every work limit by this factor: the per-sample cost of a graph, the work of
+    /// its simulations while compiling, and the camera samples of a preview (see the
+    /// README's "Limits"; 4 allows four times the default).
+    #[arg(long, global = true, default_value_t = 1.0, value_parser = parse_budget)]
+    budget: f64,
+}
+
+/// The `--budget` factor, set once by [`run`].
+static BUDGET: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+
+/// The work limits of this run ([`proctex::graph::limits`], scaled by `--budget`).
+pub(crate) fn budget() -> proctex::graph::Budget {
+    proctex::graph::Budget::scaled(BUDGET.get().copied().unwrap_or(1.0))
+}
+
+/// The camera-sample limit of a preview, scaled by `--budget`.
+pub(crate) fn preview_samples() -> u64 {
+    let f = BUDGET.get().copied().unwrap_or(1.0);
+    (proctex::preview::MAX_PREVIEW_SAMPLES as f64 * f).min(u64::MAX as f64) as u64
+}
+
+/// Parses the `--budget` factor: a positive finite number.
+fn parse_budget(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(f) if f.is_finite() && f > 0.0 => Ok(f),
+        _ => Err(format!(
+            "invalid budget '{s}': expected a positive number (1 = the default limits)"
+        )),
+    }
 }
 
 /// Where a graph comes from: an embedded preset name, a file, or `-` for stdin.
@@ -111,7 +140,18 @@ pub(crate) fn parse_size(s: &str) -> Result<(usize, usize), String> {
 
 /// Runs a parsed command; the error is the one line to print.
 pub(crate) fn run(cli: Cli) -> Result<(), String> {
-    match cli.command {
+    let _ = BUDGET.set(cli.budget);
+    dispatch(cli.command).map_err(|e| {
+        if e.contains("the budget is") || e.contains("camera samples") {
+            format!("{e} (--budget N multiplies the limits by N)")
+        } else {
+            e
+        }
+    })
+}
+
+fn dispatch(command: Command) -> Result<(), String> {
+    match command {
         Command::Render(args) => render::run(&args),
         Command::Bake(args) => bake::run(&args),
         Command::Resample(args) => resample::run(&args),

@@ -75,7 +75,7 @@ fn parse_mapping(s: &str) -> Result<MaterialMapping, String> {
 impl Args {
     fn material(&self, arg: &str) -> Result<GraphMaterial, String> {
         let doc = input::load(arg, self.seed)?;
-        let graph = proctex::Graph::compile(&doc).map_err(|e| e.to_string())?;
+        let graph = input::compile_doc(&doc)?;
         Ok(GraphMaterial::new(&graph)
             .map_err(|e| format!("{arg}: {e}"))?
             .with_mapping(self.mapping)
@@ -104,6 +104,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         spp: args.spp,
         threads: args.threads.map(|t| t as usize),
         unlit: args.unlit,
+        max_samples: super::preview_samples(),
     };
     let bar = progress::bar(args.quiet, "tiles");
     let report = |done: usize, total: usize| {
