@@ -122,50 +122,49 @@ pub fn render_rows<S, I, E>(
     let end_row = first_row + out.len() / row_len;
     assert!(end_row <= spec.height, "band reaches below the image");
     let tile = spec.tile.max(1);
-    let mut tiles = Vec::new();
-    for y0 in (first_row..end_row).step_by(tile) {
+    let c = spec.channels;
+    // Each tile writes its rows straight into `out`: the rows of a band of `tile` rows are
+    // cut into `tile`-pixel segments, and tile (band, column) owns the column's segment of
+    // every row of its band — disjoint slices, so no tile buffers and no copy.
+    let mut tiles: Vec<(Tile, Vec<&mut [f32]>)> = Vec::new();
+    for (b, band) in out.chunks_mut(row_len * tile).enumerate() {
+        let y0 = first_row + b * tile;
+        let first = tiles.len();
         for x0 in (0..spec.width).step_by(tile) {
-            tiles.push(Tile {
+            let t = Tile {
                 x0,
                 y0,
                 x1: (x0 + tile).min(spec.width),
                 y1: (y0 + tile).min(end_row),
-            });
+            };
+            tiles.push((t, Vec::with_capacity(t.y1 - t.y0)));
+        }
+        for row in band.chunks_mut(row_len) {
+            for (k, segment) in row.chunks_mut(tile * c).enumerate() {
+                tiles[first + k].1.push(segment);
+            }
         }
     }
     let done = AtomicUsize::new(0);
     let total = tiles.len();
-    let c = spec.channels;
-    let rendered: Vec<Vec<f32>> = tiles
-        .par_iter()
-        .map_init(
-            || (init(), [vec![], vec![], vec![], vec![]]),
-            |(scratch, pts), t| {
-                let w = t.x1 - t.x0;
-                let mut out = vec![0.0; w * (t.y1 - t.y0) * c];
-                for p in pts.iter_mut() {
-                    p.resize(w, 0.0);
-                }
-                for (row, j) in (t.y0..t.y1).enumerate() {
-                    for (k, i) in (t.x0..t.x1).enumerate() {
-                        let q = spec.pixel_point(i, j);
-                        for a in 0..4 {
-                            pts[a][k] = q[a];
-                        }
+    tiles.into_par_iter().for_each_init(
+        || (init(), [vec![], vec![], vec![], vec![]]),
+        |(scratch, pts), (t, rows)| {
+            let w = t.x1 - t.x0;
+            for p in pts.iter_mut() {
+                p.resize(w, 0.0);
+            }
+            for (j, row) in (t.y0..t.y1).zip(rows) {
+                for (k, i) in (t.x0..t.x1).enumerate() {
+                    let q = spec.pixel_point(i, j);
+                    for a in 0..4 {
+                        pts[a][k] = q[a];
                     }
-                    let points = Points::new(&pts[0], &pts[1], &pts[2], &pts[3]);
-                    eval(scratch, points, &mut out[row * w * c..(row + 1) * w * c]);
                 }
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-                out
-            },
-        )
-        .collect();
-    for (t, data) in tiles.iter().zip(rendered) {
-        let w = (t.x1 - t.x0) * c;
-        for (row, j) in (t.y0..t.y1).enumerate() {
-            let dst = ((j - first_row) * spec.width + t.x0) * c;
-            out[dst..dst + w].copy_from_slice(&data[row * w..(row + 1) * w]);
-        }
-    }
+                let points = Points::new(&pts[0], &pts[1], &pts[2], &pts[3]);
+                eval(scratch, points, row);
+            }
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+        },
+    );
 }
