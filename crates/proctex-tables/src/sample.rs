@@ -4,12 +4,29 @@
 //! # Coordinates
 //! A lookup at `(u, v)` works in continuous texel coordinates `x = u·W − ½`, `y = v·H − ½`,
 //! in which texel `(i, j)` (`j` from the bottom) is centred at `(i, j)`. With `i₀ = ⌊x⌋` and
-//! `t = x − i₀ ∈ [0, 1)`, a separable kernel gives the weights of the texels around `i₀`;
-//! indices outside the table go through the [`WrapMode`]. On a [`Wrap::Clamp`] axis the
-//! coordinate itself is first clamped to `[0, n − 1]` (the first and last texel centres),
-//! so beyond them every kernel returns the edge value with derivative 0 instead of a cubic
-//! overshoot. Derivatives follow from
-//! `∂/∂u = W·∂/∂x` and `∂/∂v = H·∂/∂y`.
+//! `t = x − i₀ ∈ [0, 1)`, a separable kernel gives the weights of the texels around `i₀`.
+//! Derivatives follow from `∂/∂u = W·∂/∂x` and `∂/∂v = H·∂/∂y`.
+//!
+//! # Beyond the table
+//! Every kernel reads the signal extended by the axis's [`Wrap`]: each tap's index goes
+//! through [`Wrap::index`] on its own, so a lookup is the kernel applied to the extended
+//! signal, for points inside the table, in the half-texel band along its edges and beyond.
+//! - [`Wrap::Repeat`] and [`Wrap::Mirror`]: the tiled or reflected table (periods `n` and
+//!   `2n`).
+//! - [`Wrap::Clamp`] (clamp-to-edge, as GPUs, OpenImageIO and `scipy.ndimage`'s
+//!   `mode="nearest"` do it): every tap reads `s[clamp(i, 0, n − 1)]`. Nearest and bilinear
+//!   are then constant beyond the first and last texel centres; Catmull-Rom reaches one
+//!   texel further (between the edge centre and the table edge it still bends towards the
+//!   inner neighbour) and is constant for `x ≤ −1` and `x ≥ n`. Where the taps all read
+//!   the same texel the coordinate is held at the start of that constant run, which gives
+//!   the same value and a derivative of exactly 0.
+//! - The B-spline reads coefficients ([`crate::bspline`]): those of the extended signal, so
+//!   that `f(x) = Σ_k c[k] β³(x − k)` over all integers `k` passes through the extended
+//!   texels everywhere. Under clamp they do not stop at the edge: the coefficient table
+//!   carries a border of [`bspline::CLAMP_BORDER`] coefficients beyond each end of the axis
+//!   and the taps are clamped into that bordered range ([`sample_bordered`]). The spline
+//!   approaches the edge value geometrically (within `f32` resolution of it from about 14
+//!   texels out) and is exactly constant beyond the border.
 //!
 //! # Kernels (weights of texels `i₀−1, i₀, i₀+1, i₀+2`)
 //! - **Nearest**: the texel containing the point, `i = ⌊u·W⌋`; piecewise constant, derivative 0
@@ -140,17 +157,26 @@ fn finite(x: f64) -> f64 {
     }
 }
 
-/// For a clamped axis, the texel coordinate clamped to the first and last texel centres
-/// (so the lookup is constant beyond them, cubic kernels included) and the factor (0 or 1)
-/// that applies to the derivative along that axis.
+/// For a clamped axis of `n` texels with `b` border texels beyond each end, the texel
+/// coordinate held inside the range beyond which every tap of `interp` reads the same
+/// (edge) texel, and the factor (0 or 1) that applies to the derivative along that axis.
+/// Holding the coordinate there changes no value (the lookup is constant beyond) and makes
+/// the derivative exactly 0.
 #[inline]
-fn clamp_axis(x: f64, wrap: Wrap, n: usize) -> (f64, f64) {
+fn clamp_axis(x: f64, wrap: Wrap, interp: Interpolation, n: usize, b: usize) -> (f64, f64) {
     if wrap != Wrap::Clamp {
         return (x, 1.0);
     }
-    let hi = n as f64 - 1.0;
-    if x < 0.0 {
-        (0.0, 0.0)
+    // Nearest and bilinear read i₀ (and i₀ + 1); the cubics reach one texel further out on
+    // each side (i₀ − 1 … i₀ + 2, and at t = 0 only i₀ has a weight).
+    let reach = match interp {
+        Interpolation::Nearest | Interpolation::Bilinear => 0.0,
+        Interpolation::CatmullRom | Interpolation::BSpline => 1.0,
+    };
+    let lo = -(b as f64) - reach;
+    let hi = (n - 1 + b) as f64 + reach;
+    if x < lo {
+        (lo, 0.0)
     } else if x > hi {
         (hi, 0.0)
     } else {
@@ -158,25 +184,60 @@ fn clamp_axis(x: f64, wrap: Wrap, n: usize) -> (f64, f64) {
     }
 }
 
-/// Interpolates `table` as stored (no prefilter) at `(u, v)`, with derivatives.
+/// The texel index that texel `i` of an axis of `n` texels reads in a table with `b` border
+/// texels beyond each end of the axis: clamped into the bordered range under
+/// [`Wrap::Clamp`], wrapped into the table (past the border) otherwise.
+#[inline]
+fn tap(wrap: Wrap, i: i64, n: usize, b: usize) -> usize {
+    match wrap {
+        Wrap::Clamp => Wrap::Clamp.index(i + b as i64, n + 2 * b),
+        Wrap::Repeat | Wrap::Mirror => wrap.index(i, n) + b,
+    }
+}
+
+/// Interpolates `table` as stored (no prefilter, no border) at `(u, v)`, with derivatives.
 ///
-/// With [`Interpolation::BSpline`] the table is read as B-spline coefficients; pass a
-/// table from [`crate::bspline::prefilter`] to interpolate the original texels, or use
-/// [`TableSampler`], which does it for you.
+/// With [`Interpolation::BSpline`] the table is read as B-spline coefficients, extended
+/// beyond the table like texels. [`crate::bspline::prefilter`] turns a table into the
+/// coefficients that interpolate it; under [`Wrap::Clamp`] those carry a border and are read
+/// with [`sample_bordered`]. [`TableSampler`] does all of that for you.
 #[must_use]
 pub fn sample_raw(table: &Table, interp: Interpolation, wrap: WrapMode, u: f32, v: f32) -> Sample {
-    let (w, h, ch) = (table.width(), table.height(), table.channels());
-    let (x, kx) = clamp_axis(finite(f64::from(u) * w as f64 - 0.5), wrap.u, w);
-    let (y, ky) = clamp_axis(finite(f64::from(v) * h as f64 - 0.5), wrap.v, h);
+    sample_bordered(table, [0, 0], interp, wrap, u, v)
+}
+
+/// Interpolates `table` at `(u, v)` when it carries `border[0]` extra texels left and right
+/// of the table and `border[1]` below and above it (the layout of
+/// [`crate::bspline::prefilter`]'s output, whose borders are [`crate::bspline::borders`]):
+/// the table proper is the `(W − 2·border[0]) × (H − 2·border[1])` texels inside, `u` and
+/// `v` span it, and its texel `(i, j)` is stored at `(i + border[0], j + border[1])`. A
+/// clamped axis clamps the taps into the whole bordered range; a repeat or mirror axis
+/// wraps into the table proper. A border that leaves no texel inside is reduced until one
+/// is left.
+#[must_use]
+pub fn sample_bordered(
+    table: &Table,
+    border: [usize; 2],
+    interp: Interpolation,
+    wrap: WrapMode,
+    u: f32,
+    v: f32,
+) -> Sample {
+    let (pw, ph, ch) = (table.width(), table.height(), table.channels());
+    let bu = border[0].min((pw - 1) / 2);
+    let bv = border[1].min((ph - 1) / 2);
+    let (w, h) = (pw - 2 * bu, ph - 2 * bv);
+    let (x, kx) = clamp_axis(finite(f64::from(u) * w as f64 - 0.5), wrap.u, interp, w, bu);
+    let (y, ky) = clamp_axis(finite(f64::from(v) * h as f64 - 0.5), wrap.v, interp, h, bv);
     let wx = weights(interp, x);
     let wy = weights(interp, y);
     let mut val = [0.0f64; 4];
     let mut dx = [0.0f64; 4];
     let mut dy = [0.0f64; 4];
     for b in 0..wy.n {
-        let j = wrap.v.index(wy.start + b as i64, h);
+        let j = tap(wrap.v, wy.start + b as i64, h, bv);
         for a in 0..wx.n {
-            let i = wrap.u.index(wx.start + a as i64, w);
+            let i = tap(wrap.u, wx.start + a as i64, w, bu);
             let texel = table.texel(i, j);
             let (w0, dw0) = (wx.w[a] * wy.w[b], wx.dw[a] * wy.w[b]);
             let dw1 = wx.w[a] * wy.dw[b];
@@ -209,22 +270,25 @@ pub fn sample_raw(table: &Table, interp: Interpolation, wrap: WrapMode, u: f32, 
 #[derive(Clone, Debug, PartialEq)]
 pub struct TableSampler {
     coefficients: Table,
+    border: [usize; 2],
     interpolation: Interpolation,
     wrap: WrapMode,
 }
 
 impl TableSampler {
     /// A sampler over `table`; for [`Interpolation::BSpline`] the table is prefiltered with
-    /// the boundary matching `wrap` so the spline interpolates the texels.
+    /// the boundary matching `wrap` so the spline interpolates the texels (and, under
+    /// [`Wrap::Clamp`], the edge-extended texels beyond the table).
     #[must_use]
     pub fn new(table: Table, interpolation: Interpolation, wrap: WrapMode) -> Self {
-        let coefficients = if interpolation == Interpolation::BSpline {
-            bspline::prefilter(&table, wrap)
+        let (coefficients, border) = if interpolation == Interpolation::BSpline {
+            (bspline::prefilter(&table, wrap), bspline::borders(wrap))
         } else {
-            table
+            (table, [0, 0])
         };
         TableSampler {
             coefficients,
+            border,
             interpolation,
             wrap,
         }
@@ -236,15 +300,23 @@ impl TableSampler {
     pub fn without_prefilter(table: Table, interpolation: Interpolation, wrap: WrapMode) -> Self {
         TableSampler {
             coefficients: table,
+            border: [0, 0],
             interpolation,
             wrap,
         }
     }
 
-    /// The table the kernels read (the B-spline coefficients after a prefilter).
+    /// The table the kernels read: the table itself, or the B-spline coefficients after a
+    /// prefilter, with their [`TableSampler::border`] on clamped axes.
     #[must_use]
     pub fn coefficients(&self) -> &Table {
         &self.coefficients
+    }
+    /// The border of [`TableSampler::coefficients`] beyond each end of the table,
+    /// `[along u, along v]` (nonzero only for a prefiltered B-spline on clamped axes).
+    #[must_use]
+    pub fn border(&self) -> [usize; 2] {
+        self.border
     }
     /// The interpolation.
     #[must_use]
@@ -271,7 +343,14 @@ impl TableSampler {
     /// The value and its derivatives `∂/∂u`, `∂/∂v` at `(u, v)`. Nearest gives derivative 0.
     #[must_use]
     pub fn eval_with_derivatives(&self, u: f32, v: f32) -> Sample {
-        sample_raw(&self.coefficients, self.interpolation, self.wrap, u, v)
+        sample_bordered(
+            &self.coefficients,
+            self.border,
+            self.interpolation,
+            self.wrap,
+            u,
+            v,
+        )
     }
 
     /// Evaluates channel `channel` at the points `(us[k], vs[k])` into `out` (the batch

@@ -6,6 +6,16 @@
 //! - [`Wrap::Mirror`]: reflection about the table edges with the edge texel repeated
 //!   (half-sample symmetry, OpenGL's `MIRRORED_REPEAT`): with `k = i mod 2n`,
 //!   `k < n ? k : 2n − 1 − k`; period `2n`.
+//!
+//! Every lookup applies the rule to each texel index its kernel reads (each tap), never to
+//! the coordinate: a lookup is its kernel applied to the table extended by the wrap mode
+//! (see [`crate::sample`]). Under [`Wrap::Clamp`] that is the clamp-to-edge convention of
+//! GPUs, OpenImageIO and `scipy.ndimage`'s `mode="nearest"`: the signal continues with its
+//! edge texels, nearest and bilinear are constant beyond the first and last texel centres,
+//! and Catmull-Rom is one texel further out. The B-spline reads coefficients of the extended
+//! signal, which under clamp continue beyond the table as a border
+//! ([`crate::bspline`]). The mip-map levels and EWA ([`crate::mipmap`], [`crate::ewa`])
+//! read each texel through the same rule.
 
 /// How one axis treats indices outside the table.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]

@@ -4,7 +4,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
-use proctex_tables::bspline::{prefilter, prefilter_line};
+use proctex_tables::bspline::{borders, prefilter, prefilter_line, CLAMP_BORDER};
 use proctex_tables::sample::sample_raw;
 use proctex_tables::{Interpolation, Table, TableSampler, Wrap, WrapMode};
 
@@ -111,6 +111,18 @@ fn solve_spline_system(s: &[f64], wrap: Wrap) -> Vec<f64> {
     (0..n).map(|k| a[k][n] / a[k][k]).collect()
 }
 
+/// The coefficients of the edge-extended signal `s[clamp(k)]` at `k = −pad … n − 1 + pad`:
+/// a dense solve of the line padded by `pad + 40` edge samples on each side (the padding's
+/// own boundary moves the kept coefficients by less than `(2 − √3)^40 < 10⁻²²`).
+fn solve_clamped(s: &[f64], pad: usize) -> Vec<f64> {
+    let (n, extra) = (s.len(), pad + 40);
+    let long: Vec<f64> = (0..n + 2 * extra)
+        .map(|k| s[(k as i64 - extra as i64).clamp(0, n as i64 - 1) as usize])
+        .collect();
+    let c = solve_spline_system(&long, Wrap::Mirror);
+    c[40..40 + n + 2 * pad].to_vec()
+}
+
 #[test]
 fn prefilter_matches_dense_solve() {
     for n in [1usize, 2, 3, 5, 8, 13, 50] {
@@ -119,13 +131,59 @@ fn prefilter_matches_dense_solve() {
         for wrap in [Wrap::Repeat, Wrap::Mirror, Wrap::Clamp] {
             let mut c = s.clone();
             prefilter_line(&mut c, wrap);
-            let want = solve_spline_system(&s, wrap);
+            let want = match wrap {
+                Wrap::Clamp => solve_clamped(&s, 0),
+                _ => solve_spline_system(&s, wrap),
+            };
             for k in 0..n {
                 assert!(
                     (c[k] - want[k]).abs() < 1e-10,
                     "n={n} {wrap:?} k={k}: {} vs {}",
                     c[k],
                     want[k]
+                );
+            }
+        }
+        // A clamped table axis keeps CLAMP_BORDER coefficients of the extension each side.
+        let wrap = WrapMode {
+            u: Wrap::Clamp,
+            v: Wrap::Repeat,
+        };
+        assert_eq!(borders(wrap), [CLAMP_BORDER, 0]);
+        let c = prefilter(&t, wrap);
+        assert_eq!((c.width(), c.height()), (n + 2 * CLAMP_BORDER, 1));
+        let want = solve_clamped(&s, CLAMP_BORDER);
+        for (k, &w) in want.iter().enumerate() {
+            let got = f64::from(c.texel(k, 0)[0]);
+            assert!((got - w).abs() < 4e-7, "n={n} bordered k={k}: {got} vs {w}");
+        }
+    }
+}
+
+#[test]
+fn clamped_border_in_both_axes_is_the_tensor_product() {
+    // The corner coefficients of a table clamped on both axes are those of the 2D
+    // edge-extended signal: prefiltering the table padded by hand and reading it without a
+    // border gives the same coefficients.
+    let (w, h, b) = (5usize, 4usize, CLAMP_BORDER);
+    let t = random_table(w, h, 2, 17);
+    let c = prefilter(&t, WrapMode::CLAMP);
+    assert_eq!((c.width(), c.height()), (w + 2 * b, h + 2 * b));
+    let extra = b + 40;
+    let padded = Table::from_texels(w + 2 * extra, h + 2 * extra, 2, |i, j, o| {
+        let i = (i as i64 - extra as i64).clamp(0, w as i64 - 1) as usize;
+        let j = (j as i64 - extra as i64).clamp(0, h as i64 - 1) as usize;
+        o.copy_from_slice(t.texel(i, j));
+    })
+    .unwrap();
+    let cp = prefilter(&padded, WrapMode::MIRROR);
+    for j in 0..h + 2 * b {
+        for i in 0..w + 2 * b {
+            for ch in 0..2 {
+                let (got, want) = (c.texel(i, j)[ch], cp.texel(i + 40, j + 40)[ch]);
+                assert!(
+                    (got - want).abs() < 1e-6,
+                    "({i},{j}) c{ch}: {got} vs {want}"
                 );
             }
         }
@@ -360,22 +418,54 @@ fn wrap_modes_at_and_beyond_the_edges() {
                 "{interp:?} mirror at 1"
             );
         }
-        // Clamp: beyond the first/last texel centres along u, constant along u.
+        // Clamp: the taps read the edge-extended table. Whole texels beyond the table the
+        // interpolating kernels give the edge texel; where every tap reads the edge texel
+        // (bilinear beyond the edge centres, Catmull-Rom one texel further out, the B-spline
+        // beyond its coefficient border) they are constant.
+        let reach = match interp {
+            Interpolation::Bilinear => 0.0,
+            Interpolation::CatmullRom => 1.0,
+            _ => 1.0 + CLAMP_BORDER as f32,
+        };
         for v in [0.1f32, 0.5, 0.83] {
-            let edge_l = cla.eval(0.5 / w as f32, v)[0];
-            let edge_r = cla.eval(1.0 - 0.5 / w as f32, v)[0];
-            for du in [0.01f32, 0.3, 5.0] {
-                // Clamp fixes the coordinate at the edge texel centres, so even the cubics are
-                // constant there (no overshoot from the clamped neighbours).
+            let j = nearest_row(v, h);
+            let (edge_l, edge_r) = (t.texel(0, j)[0], t.texel(w - 1, j)[0]);
+            let at_v = |x: f32| cla.eval((x + 0.5) / w as f32, v)[0];
+            let (cl, cr) = (at_v(0.0), at_v(w as f32 - 1.0));
+            for k in 1..6 {
+                let x = k as f32;
+                // The v = const line is not on a texel centre: compare with the lookup at
+                // the edge centres of the same line, which the extension repeats.
+                assert!((at_v(-x) - cl).abs() < 1e-5, "{interp:?} clamp left {k}");
                 assert!(
-                    (cla.eval(0.5 / w as f32 - du, v)[0] - edge_l).abs() < 1e-5,
-                    "{interp:?} clamp left"
-                );
-                assert!(
-                    (cla.eval(1.0 - 0.5 / w as f32 + du, v)[0] - edge_r).abs() < 1e-5,
-                    "{interp:?} clamp right"
+                    (at_v(w as f32 - 1.0 + x) - cr).abs() < 1e-5,
+                    "{interp:?} clamp right {k}"
                 );
             }
+            for x in [0.01f32, 0.3, 2.5, 40.0] {
+                let l = at_v(-reach - x);
+                let r = at_v(w as f32 - 1.0 + reach + x);
+                assert_eq!(l, at_v(-reach - 100.0), "{interp:?} constant left");
+                assert_eq!(r, at_v(w as f32 - 1.0 + reach + 100.0), "{interp:?} right");
+            }
+            // On a texel row the extension gives the edge texel itself.
+            let v_row = (j as f32 + 0.5) / h as f32;
+            for x in [1.0f32, 2.0, 7.0] {
+                let l = cla.eval((0.5 - x) / w as f32, v_row)[0];
+                let r = cla.eval((w as f32 - 0.5 + x) / w as f32, v_row)[0];
+                assert!((l - edge_l).abs() < 1e-5, "{interp:?} edge left {x}");
+                assert!((r - edge_r).abs() < 1e-5, "{interp:?} edge right {x}");
+            }
+        }
+        // Between the edge centre and the table edge the cubics still bend towards the inner
+        // texels: each tap is clamped, so the inner neighbours keep their weights.
+        if interp != Interpolation::Bilinear {
+            let v = 0.5f32;
+            let at_v = |x: f32| cla.eval((x + 0.5) / w as f32, v)[0];
+            assert!(
+                (at_v(-0.4) - at_v(0.0)).abs() > 1e-4,
+                "{interp:?} clamp band is not flat"
+            );
         }
     }
     // At the exact edges, nearest reads the edge texels under every mode.
@@ -442,27 +532,40 @@ fn table_shape_errors() {
     );
 }
 
+/// The texel row whose centre is nearest to `v`.
+fn nearest_row(v: f32, h: usize) -> usize {
+    (v * h as f32 - 0.5).round().clamp(0.0, h as f32 - 1.0) as usize
+}
+
 #[test]
-fn clamped_axes_have_zero_derivative_beyond_the_edge_centres() {
-    let t = random_table(5, 4, 1, 8);
-    for interp in [
-        Interpolation::Bilinear,
-        Interpolation::CatmullRom,
-        Interpolation::BSpline,
+fn clamped_axes_have_zero_derivative_where_every_tap_reads_the_edge() {
+    let (w, h) = (5usize, 4usize);
+    let t = random_table(w, h, 1, 8);
+    let wrap = WrapMode {
+        u: Wrap::Clamp,
+        v: Wrap::Repeat,
+    };
+    // Texel coordinates x = u·W − ½ beyond which the lookup is constant along u, per kernel:
+    // (left, right).
+    let b = CLAMP_BORDER as f32;
+    for (interp, lo, hi) in [
+        (Interpolation::Bilinear, 0.0f32, w as f32 - 1.0),
+        (Interpolation::CatmullRom, -1.0, w as f32),
+        (Interpolation::BSpline, -1.0 - b, w as f32 + b),
     ] {
-        let s = TableSampler::new(
-            t.clone(),
-            interp,
-            WrapMode {
-                u: Wrap::Clamp,
-                v: Wrap::Repeat,
-            },
-        );
-        for u in [-0.5f32, 0.05, 0.95, 1.7] {
-            let d = s.eval_with_derivatives(u, 0.4);
-            assert_eq!(d.du[0], 0.0, "{interp:?} at u = {u}");
+        let s = TableSampler::new(t.clone(), interp, wrap);
+        let du_at = |x: f32| s.eval_with_derivatives((x + 0.5) / w as f32, 0.4);
+        for x in [lo - 0.3, lo - 7.0, hi + 0.2, hi + 40.0] {
+            let d = du_at(x);
+            assert_eq!(d.du[0], 0.0, "{interp:?} at x = {x}");
             assert!(d.dv[0] != 0.0, "{interp:?}: v still varies");
         }
-        assert!(s.eval_with_derivatives(0.5, 0.4).du[0] != 0.0);
+        assert!(du_at(2.3).du[0] != 0.0);
+        if interp != Interpolation::Bilinear {
+            // In the half-texel band and just beyond the table the cubics still vary along u.
+            for x in [-0.8f32, -0.3, w as f32 - 0.7, w as f32 - 0.2] {
+                assert!(du_at(x).du[0] != 0.0, "{interp:?} at x = {x}");
+            }
+        }
     }
 }
