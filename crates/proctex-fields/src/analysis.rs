@@ -29,7 +29,7 @@
 //! ```
 
 use rustfft::num_complex::Complex;
-use rustfft::FftPlanner;
+use rustfft::FftPlannerScalar;
 
 /// Why an analysis could not be done.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -110,7 +110,7 @@ pub fn stats(data: &[f32]) -> Result<Stats, AnalysisError> {
     let mean = data.iter().map(|&v| f64::from(v)).sum::<f64>() / n;
     let variance = data
         .iter()
-        .map(|&v| (f64::from(v) - mean).powi(2))
+        .map(|&v| (f64::from(v) - mean) * (f64::from(v) - mean))
         .sum::<f64>()
         / n;
     let min = data.iter().copied().fold(f32::INFINITY, f32::min);
@@ -236,8 +236,15 @@ fn check_grid(data: &[f32], width: usize, height: usize) -> Result<(), AnalysisE
 
 /// In-place multi-dimensional DFT of a row-major array (`dims[0]` varies fastest).
 /// Forward: `X(k) = Σ x(n) e^{−2πi k·n/N}`; inverse: the same with `+i` and no scaling.
+///
+/// Fourier noise is synthesised through the inverse transform, so its bits are output
+/// bits. `FftPlanner` picks AVX, SSE or NEON code by the CPU it runs on, and those
+/// algorithms round differently; the scalar planner chooses its algorithms by length
+/// alone, so the result does not depend on the CPU's instruction set. (rustfft still
+/// computes its twiddle factors with `f64::cos` / `f64::sin` of the platform's maths
+/// library.)
 pub(crate) fn fft_nd(buf: &mut [Complex<f64>], dims: &[usize], inverse: bool) {
-    let mut planner = FftPlanner::<f64>::new();
+    let mut planner = FftPlannerScalar::<f64>::new();
     let mut stride = 1;
     for &n in dims {
         if n > 1 {
@@ -289,9 +296,10 @@ pub fn periodogram(
     let mean = data.iter().map(|&v| f64::from(v)).sum::<f64>() / data.len() as f64;
     let wfun = |i: usize, n: usize| match window {
         Window::None => 1.0,
-        Window::Hann => (core::f64::consts::PI * (i as f64 + 0.5) / n as f64)
-            .sin()
-            .powi(2),
+        Window::Hann => {
+            let s = libm::sin(core::f64::consts::PI * (i as f64 + 0.5) / n as f64);
+            s * s
+        }
     };
     let wx: Vec<f64> = (0..width).map(|i| wfun(i, width)).collect();
     let wy: Vec<f64> = (0..height).map(|i| wfun(i, height)).collect();
@@ -418,7 +426,7 @@ pub fn loglog_fit_points(xs: &[f64], ys: &[f64]) -> Result<LogLogFit, AnalysisEr
         .iter()
         .zip(ys)
         .filter(|(&x, &y)| x > 0.0 && y > 0.0 && x.is_finite() && y.is_finite())
-        .map(|(&x, &y)| (x.ln(), y.ln()))
+        .map(|(&x, &y)| (libm::log(x), libm::log(y)))
         .collect();
     let n = pts.len() as f64;
     if pts.len() < 2 {
@@ -426,9 +434,9 @@ pub fn loglog_fit_points(xs: &[f64], ys: &[f64]) -> Result<LogLogFit, AnalysisEr
     }
     let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
     let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
     let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let syy: f64 = pts.iter().map(|p| (p.1 - my).powi(2)).sum();
+    let syy: f64 = pts.iter().map(|p| (p.1 - my) * (p.1 - my)).sum();
     if sxx <= 0.0 {
         return Err(AnalysisError::TooFewPoints);
     }

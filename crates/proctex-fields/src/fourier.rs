@@ -96,7 +96,7 @@ impl Spectrum {
             return 0.0;
         }
         match self {
-            Spectrum::PowerLaw { beta } => f.powf(-f64::from(beta)),
+            Spectrum::PowerLaw { beta } => libm::pow(f, -f64::from(beta)),
             Spectrum::BandPass { f0, f1 } => {
                 if f >= f64::from(f0) && f <= f64::from(f1) {
                     1.0
@@ -296,7 +296,7 @@ impl FourierSynth {
                     if self.amplitudes == Amplitudes::Rayleigh {
                         // u in (0, 1]: never ln 0.
                         let u = (f64::from(h2 >> 8) + 1.0) / 16_777_216.0;
-                        amp *= (-u.ln()).sqrt();
+                        amp *= (-libm::log(u)).sqrt();
                     }
                     let c = if me == other {
                         // Self-conjugate: a real coefficient of random sign.
@@ -304,7 +304,8 @@ impl FourierSynth {
                     } else {
                         let phi = f64::from(h1 >> 8) / 16_777_216.0 * core::f64::consts::TAU;
                         let sign = if me == canon { 1.0 } else { -1.0 };
-                        Complex::new(amp * phi.cos(), sign * amp * phi.sin())
+                        let (s, c) = libm::sincos(phi);
+                        Complex::new(amp * c, sign * amp * s)
                     };
                     buf[(z * h + y) * w + x] = c;
                 }
@@ -321,7 +322,11 @@ impl FourierSynth {
         fft_nd(&mut buf, &dims, true);
         let n = buf.len() as f64;
         let mean = buf.iter().map(|c| c.re).sum::<f64>() / n;
-        let var = buf.iter().map(|c| (c.re - mean).powi(2)).sum::<f64>() / n;
+        let var = buf
+            .iter()
+            .map(|c| (c.re - mean) * (c.re - mean))
+            .sum::<f64>()
+            / n;
         if var <= 0.0 || !var.is_finite() {
             return Err(FourierError::EmptyBand);
         }

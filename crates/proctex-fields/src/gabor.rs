@@ -182,7 +182,8 @@ impl Gabor {
     pub fn new(seed: u32, frequency: f32, bandwidth: f32) -> Result<Self, RangeError> {
         let f0 = check_range("frequency", frequency, 0.0, 1e4, false)?;
         let a = check_range("bandwidth", bandwidth, 0.0, 1e4, true)?;
-        let radius = ((-TRUNCATION.ln() / core::f64::consts::PI).sqrt() / f64::from(a)) as f32;
+        let radius =
+            ((-libm::log(TRUNCATION) / core::f64::consts::PI).sqrt() / f64::from(a)) as f32;
         let mut g = Gabor {
             seed,
             dims: 2,
@@ -194,7 +195,7 @@ impl Gabor {
             radius,
             dir: [1.0, 0.0, 0.0],
             scale: 1.0,
-            table: RadialTable::new(|d2| TRUNCATION.powf(d2)),
+            table: RadialTable::new(|d2| libm::pow(TRUNCATION, d2)),
             cdf: PoissonCdf::new(20.0),
             period: [0; 3],
             cells: [0; 3],
@@ -235,10 +236,11 @@ impl Gabor {
             GaborOrientation::Isotropic => GaborOrientation::Isotropic,
         };
         match self.orientation {
-            GaborOrientation::Fixed(t) => self.dir = [t.cos(), t.sin(), 0.0],
+            GaborOrientation::Fixed(t) => self.dir = [libm::cosf(t), libm::sinf(t), 0.0],
             GaborOrientation::Spherical { azimuth, elevation } => {
-                let c = elevation.cos();
-                self.dir = [c * azimuth.cos(), c * azimuth.sin(), elevation.sin()];
+                let (se, ce) = libm::sincosf(elevation);
+                let (sa, ca) = libm::sincosf(azimuth);
+                self.dir = [ce * ca, ce * sa, se];
             }
             GaborOrientation::Isotropic => {}
         }
@@ -344,11 +346,11 @@ impl Gabor {
         let mut f0 = f64::from(self.f0);
         if self.dims == 2 && matches!(self.orientation, GaborOrientation::Spherical { .. }) {
             // The 2D slice of a tilted kernel oscillates at F₀·|ω_xy|.
-            f0 *= f64::from(self.dir[0]).hypot(f64::from(self.dir[1]));
+            f0 *= libm::hypot(f64::from(self.dir[0]), f64::from(self.dir[1]));
         }
         let r = f64::from(self.radius);
         let pi = core::f64::consts::PI;
-        let osc = (2.0 * f64::from(self.phase)).cos() * (-2.0 * pi * f0 * f0 / (a * a)).exp();
+        let osc = libm::cos(2.0 * f64::from(self.phase)) * libm::exp(-2.0 * pi * f0 * f0 / (a * a));
         if self.dims == 2 {
             let eps2 = TRUNCATION * TRUNCATION;
             let int_g2 = ((1.0 - eps2) + osc) / (4.0 * a * a);
@@ -360,10 +362,10 @@ impl Gabor {
             let mut s = 0.0;
             for i in 0..n {
                 let rho = (i as f64 + 0.5) / n as f64;
-                s += rho * rho * TRUNCATION.powf(2.0 * rho * rho);
+                s += rho * rho * libm::pow(TRUNCATION, 2.0 * rho * rho);
             }
             let ball = 0.5 * r * r * r * 4.0 * pi * s / n as f64;
-            let wave = 0.5 * (2.0 * a * a).powf(-1.5) * osc;
+            let wave = 0.5 * libm::pow(2.0 * a * a, -1.5) * osc;
             f64::from(self.density) / (r * r * r) / 3.0 * (ball + wave)
         }
     }

@@ -124,9 +124,10 @@ pub trait Real:
         self.max(Self::splat(lo)).min(Self::splat(hi))
     }
 
-    // -- Additions for the cellular / sparse-convolution noises (noise-sparse branch). --
-    /// `self` raised to the power `e`, lane by lane through `f32::powf` (both lane types
-    /// call the same function per lane, so they agree bit for bit on one platform).
+    // -- For the cellular / sparse-convolution noises. --
+    /// `self` raised to the power `e`, lane by lane through `libm::powf`: a pure-Rust,
+    /// platform-independent implementation (unlike `f32::powf`, which calls the platform's
+    /// maths library), so every lane type on every platform gives the same bits.
     fn powf(self, e: f32) -> Self;
 }
 
@@ -344,10 +345,10 @@ impl Real for f32 {
         s[0] = self;
     }
 
-    // -- Additions for the cellular / sparse-convolution noises (noise-sparse branch). --
+    // -- For the cellular / sparse-convolution noises. --
     #[inline(always)]
     fn powf(self, e: f32) -> Self {
-        f32::powf(self, e)
+        libm::powf(self, e)
     }
 }
 
@@ -597,10 +598,10 @@ impl Real for $F {
         s[..$n].copy_from_slice(&self.0);
     }
 
-    // -- Additions for the cellular / sparse-convolution noises (noise-sparse branch). --
+    // -- For the cellular / sparse-convolution noises. --
     #[inline(always)]
     fn powf(self, e: f32) -> Self {
-        $F(self.0.map(|v| f32::powf(v, e)))
+        $F(self.0.map(|v| libm::powf(v, e)))
     }
     $($($real_extra)*)?
 }

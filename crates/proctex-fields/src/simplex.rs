@@ -344,11 +344,9 @@ impl Simplex {
         } else {
             2.0f32.sqrt()
         };
-        let b = SIMPLEX_SCALE[dims - 2]
-            * (n + 1.0)
-            * gmax
-            * (8.0 * R2 / 9.0).powi(4)
-            * (R2.sqrt() / 3.0);
+        // (8r²/9)⁴ as two squarings: plain IEEE products, the same on every platform.
+        let t2 = (8.0 * R2 / 9.0) * (8.0 * R2 / 9.0);
+        let b = SIMPLEX_SCALE[dims - 2] * (n + 1.0) * gmax * (t2 * t2) * (R2.sqrt() / 3.0);
         (-b, b)
     }
 

@@ -152,7 +152,7 @@ impl PoissonCdf {
     /// The table for mean `mean` (> 0; callers validate).
     pub(crate) fn new(mean: f64) -> Self {
         let mut cdf = Vec::new();
-        let mut pk = (-mean).exp();
+        let mut pk = libm::exp(-mean);
         let mut acc = pk;
         for k in 0..MAX_IMPULSES {
             cdf.push(acc.min(1.0) as f32);
@@ -322,13 +322,13 @@ impl SparseKernel {
     #[must_use]
     pub fn of_r2(self, r2: f64) -> f64 {
         let r2 = r2.clamp(0.0, 1.0);
-        let hann = || 0.5 * (1.0 + (core::f64::consts::PI * r2.sqrt()).cos());
+        let hann = || 0.5 * (1.0 + libm::cos(core::f64::consts::PI * r2.sqrt()));
         match self {
             SparseKernel::Quartic => (1.0 - r2) * (1.0 - r2),
             SparseKernel::Cosine => hann(),
             SparseKernel::GaussianWindowed { sigma } => {
                 let s = f64::from(sigma).clamp(1e-3, 10.0);
-                (-r2 / (2.0 * s * s)).exp() * hann()
+                libm::exp(-r2 / (2.0 * s * s)) * hann()
             }
         }
     }

@@ -210,7 +210,8 @@ impl ValueNoise {
     #[must_use]
     pub fn output_range(&self) -> (f32, f32) {
         let b = match self.interp {
-            ValueInterp::CatmullRom => 1.25f32.powi(self.dims as i32),
+            // 1.25ⁿ by products (exact: n ≤ 4).
+            ValueInterp::CatmullRom => (0..self.dims).fold(1.0f32, |p, _| p * 1.25),
             _ => 1.0,
         };
         (-b, b)

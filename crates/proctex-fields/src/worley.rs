@@ -301,7 +301,7 @@ impl MetricOp for Minkowski {
         c.powf(self.inv)
     }
     fn cmp_of(self, dist: f32) -> f32 {
-        dist.powf(self.p)
+        libm::powf(dist, self.p)
     }
 }
 
@@ -555,7 +555,7 @@ impl Worley {
             if q.is_infinite() {
                 v.iter().fold(0.0f64, |a, &x| a.max(x))
             } else {
-                v.iter().map(|x| x.powf(q)).sum::<f64>().powf(1.0 / q)
+                libm::pow(v.iter().map(|&x| libm::pow(x, q)).sum::<f64>(), 1.0 / q)
             }
         };
         // Tolerance for rounding in the comparison (the conditions are non-strict).
@@ -791,7 +791,7 @@ impl Worley {
         // The simplices hold `density` points per unit volume of `q`; `q = p / scale` makes
         // one unit of `p` hold `density / scale^D = 1` point, and distances in `q` are
         // multiplied by `scale` back into `p` units.
-        let scale = density.powf(1.0 / n);
+        let scale = libm::powf(density, 1.0 / n);
         let inv_scale = 1.0 / scale;
         let mut q = p;
         for v in q.iter_mut() {

@@ -75,7 +75,7 @@ impl Camera {
     /// The direction through film point `(sx, sy)` of a `w × h` image (not normalised).
     #[must_use]
     pub fn direction(&self, sx: f64, sy: f64, w: usize, h: usize) -> Vec3 {
-        let tan = (self.fov_deg.to_radians() * 0.5).tan();
+        let tan = libm::tan(self.fov_deg.to_radians() * 0.5);
         let aspect = w as f64 / h.max(1) as f64;
         let nx = (2.0 * sx / w as f64 - 1.0) * tan * aspect;
         let ny = (1.0 - 2.0 * sy / h as f64) * tan;

@@ -401,10 +401,10 @@ impl WaterSurface {
                 for (k, noise) in noises.iter().enumerate() {
                     let [vx, vz] = p.drift[k];
                     let az = two_pi * (z - vz * p.time) / l;
-                    let (sz, cz) = az.sin_cos();
+                    let (sz, cz) = libm::sincosf(az);
                     for i in 0..g {
                         let x = i as f32 * l / g as f32;
-                        let (sx, cx) = (two_pi * (x - vx * p.time) / l).sin_cos();
+                        let (sx, cx) = libm::sincosf(two_pi * (x - vx * p.time) / l);
                         let e = [rho * cx, rho * sx, rho * cz, rho * sz];
                         for (r, qa) in TORUS_ROTATION.iter().zip(q.iter_mut()) {
                             qa[i] = r[0] * e[0] + r[1] * e[1] + r[2] * e[2] + r[3] * e[3];
@@ -421,7 +421,7 @@ impl WaterSurface {
                     let omega = (9.81 * (kx * kx + kz * kz).sqrt()).sqrt();
                     for (i, h) in row.iter_mut().enumerate() {
                         let x = i as f32 * l / g as f32;
-                        *h += w.amplitude * (kx * x + kz * z - omega * p.time + w.phase).sin();
+                        *h += w.amplitude * libm::sinf(kx * x + kz * z - omega * p.time + w.phase);
                     }
                 }
                 row
@@ -923,7 +923,8 @@ pub fn render_caustics(
     }
     let l = p.pool_size;
     let eta = 1.0 / p.ior;
-    let f0 = ((1.0 - p.ior) / (1.0 + p.ior)).powi(2);
+    let r0 = (1.0 - p.ior) / (1.0 + p.ior);
+    let f0 = r0 * r0;
     let eye = [0.5 * l, view.camera_height, 0.5 * l + view.camera_offset];
     let target = [0.5 * l, -p.depth, 0.5 * l];
     let fwd = norm3(sub3(target, eye));
@@ -934,7 +935,7 @@ pub fn render_caustics(
         [1.0, 0.0, 0.0]
     };
     let up = cross3(right, fwd);
-    let tan = (view.fov_deg.to_radians() * 0.5).tan();
+    let tan = libm::tanf(view.fov_deg.to_radians() * 0.5);
     let aspect = w as f32 / h as f32;
     let n = view.samples_per_axis;
     let shade = |d: [f32; 3]| -> [f32; 3] {
@@ -952,7 +953,10 @@ pub fn render_caustics(
         let [hh, hx, hz] = surface.sample(px, pz);
         let nn = norm3([-hx, 1.0, -hz]);
         let cos = (-dot3(d, nn)).clamp(0.0, 1.0);
-        let fresnel = f0 + (1.0 - f0) * (1.0 - cos).powi(5);
+        // Schlick's (1 − cos)⁵ by products (x·x⁴), plain IEEE operations.
+        let x = 1.0 - cos;
+        let x2 = x * x;
+        let fresnel = f0 + (1.0 - f0) * (x * (x2 * x2));
         let t = refract(d, nn, eta).filter(|t| t[1] < -1e-4).unwrap_or(d);
         let sd = (hh + p.depth) / -t[1];
         let fx = px + sd * t[0];
@@ -962,7 +966,7 @@ pub fn render_caustics(
         // Path in water: down to the floor (the light's own path is inside the map).
         core::array::from_fn(|k| {
             let floor = alb[k] * (view.ambient[k] + view.sun[k] * e);
-            let trans = (-view.absorption[k] * sd).exp();
+            let trans = libm::expf(-view.absorption[k] * sd);
             fresnel * view.sky[k] + (1.0 - fresnel) * trans * floor
         })
     };

@@ -279,7 +279,7 @@ impl Transform {
     /// looking down the axis towards the origin (right-hand rule).
     #[must_use]
     pub fn rotate_axis(axis: usize, degrees: f64) -> Self {
-        let (s, c) = degrees.to_radians().sin_cos();
+        let (s, c) = libm::sincos(degrees.to_radians());
         let m = match axis {
             0 => [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]],
             1 => [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]],

@@ -198,10 +198,10 @@ impl Mesh {
         let mut uvs = Vec::with_capacity(positions.capacity());
         for i in 0..=nu {
             let u = i as f64 / nu as f64;
-            let (sp, cp) = (2.0 * PI * u).sin_cos();
+            let (sp, cp) = libm::sincos(2.0 * PI * u);
             for j in 0..=nv {
                 let v = j as f64 / nv as f64;
-                let (st, ct) = (2.0 * PI * v).sin_cos();
+                let (st, ct) = libm::sincos(2.0 * PI * v);
                 let ring = major + minor * ct;
                 positions.push(Vec3::new(ring * cp, minor * st, ring * sp));
                 normals.push(Vec3::new(ct * cp, st, ct * sp));

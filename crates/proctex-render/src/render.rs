@@ -339,7 +339,7 @@ pub(crate) fn shade_hit(scene: &Scene, hit: &Hit) -> Vec3 {
         let diffuse = s.kd * ndl.max(0.0);
         let r = l.reflect_about(n);
         let spec = if s.ks != 0.0 && ndl > 0.0 {
-            s.ks * r.dot(v).max(0.0).powf(s.h)
+            s.ks * libm::pow(r.dot(v).max(0.0), s.h)
         } else {
             0.0
         };

@@ -135,13 +135,13 @@ fn sphere_hit(r: f64, ray: &Ray, t_min: f64, t_max: f64) -> Option<LocalHit> {
     p = p * (r / p.length());
     let n = p / r;
     let cos_theta = (p.y / r).clamp(-1.0, 1.0);
-    let theta = cos_theta.acos();
-    let mut phi = (-p.z).atan2(p.x);
+    let theta = libm::acos(cos_theta);
+    let mut phi = libm::atan2(-p.z, p.x);
     if phi < 0.0 {
         phi += 2.0 * PI;
     }
-    let sin_theta = theta.sin();
-    let (sin_phi, cos_phi) = phi.sin_cos();
+    let sin_theta = libm::sin(theta);
+    let (sin_phi, cos_phi) = libm::sincos(phi);
     // p = r (sinθ cosφ, cosθ, −sinθ sinφ); u = φ/2π, v = 1 − θ/π.
     let dpdu = Vec3::new(p.z, 0.0, -p.x) * (2.0 * PI);
     let dpdv = Vec3::new(

@@ -14,7 +14,7 @@ pub fn linear_to_srgb(c: f32) -> f32 {
     if c <= 0.003_130_8 {
         12.92 * c
     } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
+        1.055 * libm::powf(c, 1.0 / 2.4) - 0.055
     }
 }
 
@@ -25,7 +25,7 @@ pub fn srgb_to_linear(s: f32) -> f32 {
     if s <= 0.040_45 {
         s / 12.92
     } else {
-        ((s + 0.055) / 1.055).powf(2.4)
+        libm::powf((s + 0.055) / 1.055, 2.4)
     }
 }
 

@@ -40,7 +40,7 @@ pub fn weight_table() -> &'static [f32; WEIGHT_TABLE_SIZE] {
         let mut t = [0.0f32; WEIGHT_TABLE_SIZE];
         for (k, w) in t.iter_mut().enumerate() {
             let r2 = k as f64 / (WEIGHT_TABLE_SIZE - 1) as f64;
-            *w = ((-ALPHA * r2).exp() - (-ALPHA).exp()) as f32;
+            *w = (libm::exp(-ALPHA * r2) - libm::exp(-ALPHA)) as f32;
         }
         t
     })

@@ -232,11 +232,11 @@ impl MipMap {
     #[must_use]
     pub fn trilinear(&self, u: f32, v: f32, fp: Footprint) -> [f32; 4] {
         let (a, b) = self.texel_axes(fp);
-        let rho = a[0].hypot(a[1]).max(b[0].hypot(b[1]));
+        let rho = libm::hypot(a[0], a[1]).max(libm::hypot(b[0], b[1]));
         if rho <= 1.0 {
             return self.bilinear(0, u, v);
         }
-        self.blend_levels(rho.log2(), |l| self.bilinear(l, u, v))
+        self.blend_levels(libm::log2(rho), |l| self.bilinear(l, u, v))
     }
 
     /// EWA lookup with the minor axis lengthened to at least `major / max_anisotropy`
@@ -269,7 +269,7 @@ impl MipMap {
             }
             minor_len = major_len / aniso;
         }
-        let lod = minor_len.log2();
+        let lod = libm::log2(minor_len);
         let (w0, h0) = (
             self.levels[0].width() as f64,
             self.levels[0].height() as f64,

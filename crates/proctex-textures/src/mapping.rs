@@ -329,7 +329,7 @@ fn azimuth_u(q: Vec3) -> f32 {
     if x == 0.0 && z == 0.0 {
         return 0.0;
     }
-    let phi = (-z).atan2(x);
+    let phi = libm::atan2(-z, x);
     let phi = if phi < 0.0 { phi + 2.0 * PI } else { phi };
     let u = (phi / (2.0 * PI)) as f32 + 0.0;
     if u >= 1.0 {
@@ -374,7 +374,8 @@ impl CylindricalMapping {
     pub fn point_at(&self, uv: [f32; 2], radius: f32) -> Vec3 {
         let phi = 2.0 * PI * f64::from(uv[0]);
         let r = f64::from(radius);
-        let q = [(r * phi.cos()) as f32, uv[1], (-r * phi.sin()) as f32];
+        let (sin_phi, cos_phi) = libm::sincos(phi);
+        let q = [(r * cos_phi) as f32, uv[1], (-r * sin_phi) as f32];
         self.to_local.inverse().point(q)
     }
 }
@@ -424,10 +425,12 @@ impl SphericalMapping {
         let phi = 2.0 * PI * f64::from(uv[0]);
         let theta = PI * (1.0 - f64::from(uv[1]));
         let r = f64::from(radius);
+        let (sin_phi, cos_phi) = libm::sincos(phi);
+        let (sin_theta, cos_theta) = libm::sincos(theta);
         let q = [
-            (r * theta.sin() * phi.cos()) as f32,
-            (r * theta.cos()) as f32,
-            (-r * theta.sin() * phi.sin()) as f32,
+            (r * sin_theta * cos_phi) as f32,
+            (r * cos_theta) as f32,
+            (-r * sin_theta * sin_phi) as f32,
         ];
         self.to_local.inverse().point(q)
     }
@@ -446,7 +449,7 @@ impl Mapping2D for SphericalMapping {
             };
         }
         let r = r2.sqrt();
-        let theta = (y / r).clamp(-1.0, 1.0).acos();
+        let theta = libm::acos((y / r).clamp(-1.0, 1.0));
         let v = (1.0 - theta / PI) as f32;
         let rho = (x * x + z * z).sqrt();
         // ∇θ = (x·y, −ρ², z·y)/(ρ·r²); ∇v = −∇θ/π.
@@ -636,7 +639,7 @@ impl TriplanarMapping {
         } else {
             1.0
         };
-        let raw = n.map(|a| a.abs().powf(k));
+        let raw = n.map(|a| libm::powf(a.abs(), k));
         let sum: f32 = raw.iter().sum();
         let w = if sum > 0.0 && sum.is_finite() {
             raw.map(|a| a / sum)

@@ -68,9 +68,7 @@ impl TableTexture {
         let base = &self.mip.levels()[0];
         let (w, h) = (base.width() as f32, base.height() as f32);
         let f = tc.footprint;
-        let rho = (f.dudx * w)
-            .hypot(f.dvdx * h)
-            .max((f.dudy * w).hypot(f.dvdy * h));
+        let rho = libm::hypotf(f.dudx * w, f.dvdx * h).max(libm::hypotf(f.dudy * w, f.dvdy * h));
         if rho.is_finite() && rho > 1.0 {
             self.mip.filter(tc.uv[0], tc.uv[1], f, self.filter)
         } else {

@@ -370,7 +370,7 @@ pub fn plot_rgb(report: &Report) -> Result<Vec<u8>, Error> {
         let kmax = (report.width.min(report.height) / 2).min(report.spectrum.power.len() - 1);
         let pts: Vec<(f64, f64)> = (1..=kmax)
             .filter(|&k| report.spectrum.counts[k] > 0 && report.spectrum.power[k] > 0.0)
-            .map(|k| ((k as f64).ln(), report.spectrum.power[k].ln()))
+            .map(|k| (libm::log(k as f64), libm::log(report.spectrum.power[k])))
             .collect();
         root.draw(&frame(right)).map_err(e)?;
         labels.push((right.0 as i64, 10, "POWER SPECTRUM (LN P VS LN K)".into()));
@@ -395,8 +395,8 @@ pub fn plot_rgb(report: &Report) -> Result<Vec<u8>, Error> {
             .map_err(e)?;
             if let Some(f) = &report.fit {
                 let (k0, k1) = (
-                    (report.fit_range.0 as f64).ln(),
-                    (report.fit_range.1.min(kmax) as f64).ln(),
+                    libm::log(report.fit_range.0 as f64),
+                    libm::log(report.fit_range.1.min(kmax) as f64),
                 );
                 let seg = vec![
                     map((k0, f.intercept + f.slope * k0)),

@@ -64,9 +64,9 @@ pub(crate) static TRANSFORM: NodeSpec = NodeSpec {
 /// 3×3 rotation `Rz·Ry·Rx` for angles in degrees.
 fn rotation(deg: &[f32]) -> [[f32; 3]; 3] {
     let [a, b, c] = [deg[0], deg[1], deg[2]].map(|d| f64::from(d).to_radians());
-    let (sa, ca) = a.sin_cos();
-    let (sb, cb) = b.sin_cos();
-    let (sc, cc) = c.sin_cos();
+    let (sa, ca) = libm::sincos(a);
+    let (sb, cb) = libm::sincos(b);
+    let (sc, cc) = libm::sincos(c);
     let rx = [[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]];
     let ry = [[cb, 0.0, sb], [0.0, 1.0, 0.0], [-sb, 0.0, cb]];
     let rz = [[cc, -sc, 0.0], [sc, cc, 0.0], [0.0, 0.0, 1.0]];
