@@ -1,5 +1,5 @@
 //! Golden fingerprints: a hash of every preset's render (each output), material preview
-//! and bake at small sizes, compared with the committed list `tests/fingerprints.txt`.
+//! and bake at small sizes, and of a render of each node type no preset shows, compared with the committed list `tests/fingerprints.txt`.
 //! Any machine, instruction-set level or thread count that runs the tests must give the
 //! same bits; a change of output shows here as a changed line.
 //!
@@ -45,10 +45,45 @@ fn png_pixels(path: &Path) -> Vec<u8> {
     buf
 }
 
+/// Small documents for the node types no preset uses, each rendered like a preset.
+const NODES: &[(&str, &str)] = &[
+    ("fourier", "type = \"fourier\"\nsize = 64\nbeta = 1.5"),
+    ("fourier3", "type = \"fourier\"\ndimensions = 3\nsize = 16\nspectrum = \"band_pass\"\nf0 = 2.0\nf1 = 6.0\namplitudes = \"rayleigh\""),
+    ("gabor", "type = \"gabor\"\nfrequency = 4.0\norientation = 30.0\ndensity = 8.0"),
+    ("gabor3", "type = \"gabor\"\ndimensions = 3\nisotropic = true\ndensity = 4.0"),
+    ("sparse", "type = \"sparse_convolution\"\nfrequency = 6.0\ndensity = 3.0"),
+    ("worley_poisson", "type = \"worley\"\nfrequency = 5.0\npoints = \"poisson\"\ndensity = 2.0\noutput = \"f2_minus_f1\""),
+    ("worley_minkowski", "type = \"worley\"\nfrequency = 5.0\nmetric = \"minkowski\"\nexponent = 1.5"),
+    ("worley_tetra", "type = \"worley\"\ndimensions = 3\npoints = \"tetrahedral\"\nfrequency = 4.0"),
+    ("simplex4", "type = \"simplex\"\ndimensions = 4\nfrequency = 3.0"),
+    ("value", "type = \"value\"\nfrequency = 7.0\ninterpolation = \"quintic\""),
+    ("white", "type = \"white\"\nfrequency = 9.0"),
+    ("perlin_classic", "type = \"perlin\"\nvariant = \"classic\"\nfrequency = 5.0"),
+    ("rd_turing", "type = \"reaction_diffusion\"\nmodel = \"turing\"\nsize = 32\nsteps = 300"),
+    ("rd_gray_scott", "type = \"reaction_diffusion\"\npreset = \"stripes\"\nsize = 32\nsteps = 300"),
+    ("warp", "type = \"warp\"\nsource = { type = \"checker\", frequency = 4.0 }\ndx = { type = \"perlin\", frequency = 3.0 }\nstrength = 0.2"),
+    ("transform", "type = \"transform\"\nsource = { type = \"stripes_aa\", frequency = 6.0 }\nrotate = [0.0, 0.0, 33.0]\nscale = 1.7"),
+];
+
 /// The fingerprint list as this build computes it, one `kind preset item size hash` line
 /// each, with renders on `threads` threads in `tile`-pixel tiles.
 fn fingerprints(threads: usize, tile: usize) -> String {
     let mut out = String::new();
+    for (name, node) in NODES {
+        let text =
+            format!("format = \"proctex/1\"\nseed = 5\n\n[nodes.n]\n{node}\n\n[outputs.out]\nnode = \"n\"\n");
+        let doc = proctex::parse(&text, Some(name)).unwrap();
+        let graph = proctex::Graph::compile(&doc).unwrap_or_else(|e| panic!("{e}"));
+        let opts = RenderOptions {
+            width: 40,
+            height: 24,
+            threads: Some(threads),
+            tile,
+            ..Default::default()
+        };
+        let r = render_output(graph.output(None).unwrap(), &opts, &|_, _| {}).unwrap();
+        writeln!(out, "render node:{name} out 40x24 {:016x}", hash_f32(&r.data)).unwrap();
+    }
     let scratch = tempfile::tempdir().unwrap();
     for p in PRESETS {
         let doc = p.document().unwrap();
