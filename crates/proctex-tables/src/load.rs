@@ -15,12 +15,31 @@
 //!
 //! Decoding is done by the `image` crate. Every failure is a [`LoadError`] naming the file
 //! and the reason; nothing panics.
+//!
+//! The data may come from anyone (an upload to a web server), so the size an image declares
+//! in its header is checked before any pixel buffer is allocated: at most [`MAX_SIDE`] texels
+//! along either axis and [`MAX_TEXELS`] in all, else [`LoadError::TooLarge`]. The decoder's
+//! own allocations are capped at [`MAX_DECODE_BYTES`].
 
 use crate::color_space::{srgb_to_linear, ColorSpace};
 use crate::table::Table;
 use core::fmt;
-use image::DynamicImage;
+use image::{DynamicImage, ImageReader, Limits};
+use std::io::Cursor;
 use std::path::{Path, PathBuf};
+
+/// The largest width or height a loaded image may declare.
+pub const MAX_SIDE: u32 = 16_384;
+
+/// The largest number of texels a loaded image may declare (8192 × 8192): a 4-channel table
+/// of that size is 1 GiB of `f32`.
+pub const MAX_TEXELS: u64 = 1 << 26;
+
+/// The most the decoder may allocate for one image (its output buffer included).
+pub const MAX_DECODE_BYTES: u64 = 1 << 30;
+
+/// The largest image file [`load_table`] reads.
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
 
 /// Why a file could not be loaded.
 #[derive(Debug)]
@@ -47,6 +66,16 @@ pub enum LoadError {
         /// What was wrong.
         reason: String,
     },
+    /// The image declares a size beyond [`MAX_SIDE`] or [`MAX_TEXELS`]; refused before its
+    /// pixels are allocated or decoded.
+    TooLarge {
+        /// The file.
+        file: PathBuf,
+        /// The declared width.
+        width: u64,
+        /// The declared height.
+        height: u64,
+    },
 }
 
 impl LoadError {
@@ -56,7 +85,8 @@ impl LoadError {
         match self {
             LoadError::Io { file, .. }
             | LoadError::Decode { file, .. }
-            | LoadError::Unsupported { file, .. } => file,
+            | LoadError::Unsupported { file, .. }
+            | LoadError::TooLarge { file, .. } => file,
         }
     }
 }
@@ -73,6 +103,16 @@ impl fmt::Display for LoadError {
             LoadError::Unsupported { file, reason } => {
                 write!(f, "{}: unsupported image: {reason}", file.display())
             }
+            LoadError::TooLarge {
+                file,
+                width,
+                height,
+            } => write!(
+                f,
+                "{}: image too large: {width}x{height} texels (the limit is {MAX_SIDE} per side \
+                 and {MAX_TEXELS} in all)",
+                file.display()
+            ),
         }
     }
 }
@@ -98,15 +138,46 @@ pub struct LoadOptions {
 /// linear float table.
 ///
 /// # Errors
-/// [`LoadError::Io`] when the file cannot be read, [`LoadError::Decode`] when it is not a
-/// readable image, [`LoadError::Unsupported`] for an empty image.
+/// [`LoadError::Io`] when the file cannot be read (or is not a regular file, or is larger
+/// than [`MAX_FILE_BYTES`]), [`LoadError::Decode`] when it is not a
+/// readable image, [`LoadError::Unsupported`] for an empty image, [`LoadError::TooLarge`]
+/// for one that declares more than [`MAX_SIDE`] texels per side or [`MAX_TEXELS`] in all.
 pub fn load_table(path: impl AsRef<Path>, options: LoadOptions) -> Result<Table, LoadError> {
     let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|source| LoadError::Io {
+    let bytes = read_file(path).map_err(|source| LoadError::Io {
         file: path.to_path_buf(),
         source,
     })?;
     decode(&bytes, path, options)
+}
+
+/// Reads a regular file of at most [`MAX_FILE_BYTES`]: a device such as `/dev/zero` or a
+/// FIFO (which a document's path may name) is refused instead of being read forever.
+fn read_file(path: &Path) -> std::io::Result<Vec<u8>> {
+    use std::io::{Error, ErrorKind, Read};
+    let not_regular = || Error::new(ErrorKind::InvalidInput, "not a regular file");
+    // Checked before opening too: opening a FIFO blocks until someone writes to it.
+    if !std::fs::metadata(path)?.is_file() {
+        return Err(not_regular());
+    }
+    let file = std::fs::File::open(path)?;
+    let meta = file.metadata()?;
+    if !meta.is_file() {
+        return Err(not_regular());
+    }
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(Error::new(
+            ErrorKind::InvalidInput,
+            format!(
+                "the file is {} bytes, more than the {MAX_FILE_BYTES} an image may have",
+                meta.len()
+            ),
+        ));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    // `take`: a file that grows while it is read still stops at the limit.
+    file.take(MAX_FILE_BYTES).read_to_end(&mut bytes)?;
+    Ok(bytes)
 }
 
 /// Decodes an image held in memory; errors name the file `<memory>`.
@@ -132,12 +203,35 @@ pub fn load_table_from_memory(bytes: &[u8], options: LoadOptions) -> Result<Tabl
     decode(bytes, Path::new("<memory>"), options)
 }
 
+/// Refuses a declared size beyond the limits, before anything is allocated for it.
+fn check_size(width: u64, height: u64, path: &Path) -> Result<(), LoadError> {
+    let side = u64::from(MAX_SIDE);
+    if width > side || height > side || width.saturating_mul(height) > MAX_TEXELS {
+        return Err(LoadError::TooLarge {
+            file: path.to_path_buf(),
+            width,
+            height,
+        });
+    }
+    Ok(())
+}
+
 /// Reads a grey (`Y`, optionally with `A`) OpenEXR image — the form the writer uses for
-/// scalar data, which the `image` crate does not decode. `None` for any other layout.
-fn decode_grey_exr(bytes: &[u8]) -> Option<Result<Table, String>> {
+/// scalar data, which the `image` crate does not decode. `None` for any other layout (or a
+/// file the `image` crate should report on).
+fn decode_grey_exr(bytes: &[u8], path: &Path) -> Option<Result<Table, LoadError>> {
     use exr::prelude::*;
     if !bytes.starts_with(&[0x76, 0x2f, 0x31, 0x01]) {
         return None;
+    }
+    // The headers first: every layer's declared size is checked before the pixel data is
+    // read (the reader allocates whole layers).
+    let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(bytes), false).ok()?;
+    for header in &meta.headers {
+        let size = header.layer_size;
+        if let Err(e) = check_size(size.width() as u64, size.height() as u64, path) {
+            return Some(Err(e));
+        }
     }
     let image = read()
         .no_deep_data()
@@ -145,7 +239,7 @@ fn decode_grey_exr(bytes: &[u8]) -> Option<Result<Table, String>> {
         .all_channels()
         .first_valid_layer()
         .all_attributes()
-        .from_buffered(std::io::Cursor::new(bytes))
+        .from_buffered(Cursor::new(bytes))
         .ok()?;
     let layer = &image.layer_data;
     let names: Vec<String> = layer
@@ -181,20 +275,45 @@ fn decode_grey_exr(bytes: &[u8]) -> Option<Result<Table, String>> {
             data.push(p.get(i).copied().unwrap_or(0.0));
         }
     }
-    Some(Table::new(w, h, planes.len(), data).map_err(|e| e.to_string()))
+    Some(
+        Table::new(w, h, planes.len(), data).map_err(|e| LoadError::Unsupported {
+            file: path.to_path_buf(),
+            reason: e.to_string(),
+        }),
+    )
+}
+
+/// Decodes with the `image` crate under the size limits: the declared size is read from the
+/// header and checked first, then the decoder runs with [`MAX_DECODE_BYTES`] as its budget.
+fn decode_image(bytes: &[u8], path: &Path) -> Result<DynamicImage, LoadError> {
+    let decode_error = |e: &dyn fmt::Display| LoadError::Decode {
+        file: path.to_path_buf(),
+        reason: e.to_string(),
+    };
+    let reader = || -> Result<ImageReader<Cursor<&[u8]>>, LoadError> {
+        let mut reader = ImageReader::new(Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| decode_error(&e))?;
+        let mut limits = Limits::default();
+        limits.max_image_width = Some(MAX_SIDE);
+        limits.max_image_height = Some(MAX_SIDE);
+        limits.max_alloc = Some(MAX_DECODE_BYTES);
+        reader.limits(limits);
+        Ok(reader)
+    };
+    // Without limits, to report the declared size rather than the decoder's limit message.
+    let mut probe = reader()?;
+    probe.no_limits();
+    let (w, h) = probe.into_dimensions().map_err(|e| decode_error(&e))?;
+    check_size(u64::from(w), u64::from(h), path)?;
+    reader()?.decode().map_err(|e| decode_error(&e))
 }
 
 fn decode(bytes: &[u8], path: &Path, options: LoadOptions) -> Result<Table, LoadError> {
-    if let Some(t) = decode_grey_exr(bytes) {
-        return t.map_err(|reason| LoadError::Unsupported {
-            file: path.to_path_buf(),
-            reason,
-        });
+    if let Some(t) = decode_grey_exr(bytes, path) {
+        return t;
     }
-    let img = image::load_from_memory(bytes).map_err(|e| LoadError::Decode {
-        file: path.to_path_buf(),
-        reason: e.to_string(),
-    })?;
+    let img = decode_image(bytes, path)?;
     let (w, h) = (img.width() as usize, img.height() as usize);
     let unsupported = |reason: String| LoadError::Unsupported {
         file: path.to_path_buf(),
@@ -204,7 +323,7 @@ fn decode(bytes: &[u8], path: &Path, options: LoadOptions) -> Result<Table, Load
         return Err(unsupported(format!("empty image {w}x{h}")));
     }
     // Integer data: (values normalised to [0, 1], channels, bits).
-    let (raw, channels, colour_default): (Vec<f32>, usize, ColorSpace) = match &img {
+    let (raw, channels, colour_default): (Vec<f32>, usize, ColorSpace) = match img {
         DynamicImage::ImageLuma8(b) => (norm8(b.as_raw()), 1, ColorSpace::Linear),
         DynamicImage::ImageLumaA8(b) => (norm8(b.as_raw()), 2, ColorSpace::Linear),
         DynamicImage::ImageRgb8(b) => (norm8(b.as_raw()), 3, ColorSpace::Srgb),
@@ -213,14 +332,16 @@ fn decode(bytes: &[u8], path: &Path, options: LoadOptions) -> Result<Table, Load
         DynamicImage::ImageLumaA16(b) => (norm16(b.as_raw()), 2, ColorSpace::Linear),
         DynamicImage::ImageRgb16(b) => (norm16(b.as_raw()), 3, ColorSpace::Linear),
         DynamicImage::ImageRgba16(b) => (norm16(b.as_raw()), 4, ColorSpace::Linear),
+        // Float data moves into the table as it is: no second copy of a large image.
         DynamicImage::ImageRgb32F(b) => {
-            return Table::new(w, h, 3, b.as_raw().clone()).map_err(|e| unsupported(e.to_string()))
+            return Table::new(w, h, 3, b.into_raw()).map_err(|e| unsupported(e.to_string()))
         }
         DynamicImage::ImageRgba32F(b) => {
-            return Table::new(w, h, 4, b.as_raw().clone()).map_err(|e| unsupported(e.to_string()))
+            return Table::new(w, h, 4, b.into_raw()).map_err(|e| unsupported(e.to_string()))
         }
         other => {
             let b = other.to_rgba32f();
+            drop(other);
             return Table::new(w, h, 4, b.into_raw()).map_err(|e| unsupported(e.to_string()));
         }
     };

@@ -11,6 +11,7 @@ pub mod output;
 pub mod presets;
 pub mod preview;
 pub mod resample;
+pub mod sample;
 
 pub use proctex_fields as fields;
 pub use proctex_graph as graph;

@@ -16,26 +16,11 @@ pub(crate) fn run(args: &GraphArgs) -> Result<(), String> {
     let mut values = vec![0.0f32; program.channels()];
     for (n, line) in std::io::stdin().lock().lines().enumerate() {
         let line = line.map_err(|e| format!("cannot read stdin: {e}"))?;
-        if line.trim().is_empty() {
+        let Some(q) = proctex::sample::parse_point_line(&line)
+            .map_err(|e| format!("stdin line {}: {e}", n + 1))?
+        else {
             continue;
-        }
-        let nums: Result<Vec<f32>, _> = line.split_whitespace().map(str::parse::<f32>).collect();
-        let p = match nums {
-            Ok(v) if (2..=4).contains(&v.len()) => v,
-            _ => {
-                return Err(format!(
-                    "stdin line {}: expected 2 to 4 numbers (x y [z [t]]), found '{}'",
-                    n + 1,
-                    line.trim()
-                ))
-            }
         };
-        let q = [
-            p[0],
-            p[1],
-            p.get(2).copied().unwrap_or(0.0),
-            p.get(3).copied().unwrap_or(0.0),
-        ];
         program.eval_block(
             proctex::Points::new(&[q[0]], &[q[1]], &[q[2]], &[q[3]]),
             &mut scratch,

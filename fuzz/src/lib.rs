@@ -1,0 +1,125 @@
+//! Shared helpers of the proctex fuzz targets.
+
+use proctex_graph::error::Source;
+use proctex_graph::{document, source, Document, Graph};
+
+/// Points every compiled output is evaluated at: the origin, negative, huge, tiny and
+/// mixed coordinates (all finite).
+pub const AWKWARD_POINTS: [[f32; 4]; 8] = [
+    [0.0, 0.0, 0.0, 0.0],
+    [0.3, 0.6, 0.1, 0.5],
+    [-1.5, -0.25, -3.0, -1.0],
+    [1e30, 1e30, 1e30, 1e30],
+    [-1e30, 1e30, -1e30, 0.0],
+    [1e-30, -1e-30, 1e-38, 1e-45],
+    [16_777_216.0, -16_777_217.0, 8_388_607.5, 1.0],
+    [f32::MAX, f32::MIN, f32::MIN_POSITIVE, -0.0],
+];
+
+/// The input format a graph target forces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// TOML text.
+    Toml,
+    /// JSON text.
+    Json,
+}
+
+/// Parses `text` as `format`, validates and compiles it, evaluates every output at
+/// [`AWKWARD_POINTS`] (one at a time and as one block) and checks that the TOML the
+/// document writes parses back. Every `Err` is fine; panics are the bugs.
+pub fn graph(text: &str, format: Format) {
+    let src = Source {
+        name: Some("fuzz".to_string()),
+        text: text.to_string(),
+    };
+    let raw = match format {
+        Format::Toml => source::parse_toml(&src),
+        Format::Json => source::parse_json(&src),
+    };
+    let Ok(raw) = raw else { return };
+    let Ok(doc) = document::from_raw(src, &raw) else {
+        return;
+    };
+    let graph = match Graph::compile(&doc) {
+        Ok(g) => g,
+        Err(e) => {
+            // Error messages must render without panicking.
+            let _ = e.to_string();
+            return;
+        }
+    };
+    roundtrip(&doc);
+    evaluate(&graph);
+}
+
+/// The document's own TOML parses back to a document that compiles.
+fn roundtrip(doc: &Document) {
+    let toml = doc.to_toml();
+    match proctex_graph::load(&toml, Some("roundtrip")) {
+        Ok(again) => {
+            assert_eq!(
+                again.to_toml(),
+                toml,
+                "to_toml is not a fixed point after one round trip"
+            );
+        }
+        Err(e) => panic!("a document that compiles writes TOML that does not load: {e}\n{toml}"),
+    }
+}
+
+/// Evaluates every output of `graph` at [`AWKWARD_POINTS`].
+pub fn evaluate(graph: &Graph) {
+    let xs: Vec<f32> = AWKWARD_POINTS.iter().map(|p| p[0]).collect();
+    let ys: Vec<f32> = AWKWARD_POINTS.iter().map(|p| p[1]).collect();
+    let zs: Vec<f32> = AWKWARD_POINTS.iter().map(|p| p[2]).collect();
+    let ts: Vec<f32> = AWKWARD_POINTS.iter().map(|p| p[3]).collect();
+    for out in graph.outputs() {
+        let program = &out.program;
+        for p in AWKWARD_POINTS {
+            let v = program.eval_point(p);
+            assert_eq!(v.len(), program.channels());
+        }
+        let mut scratch = program.scratch();
+        let mut values = vec![0.0f32; xs.len() * program.channels()];
+        program.eval_block(
+            proctex_fields::Points::new(&xs, &ys, &zs, &ts),
+            &mut scratch,
+            &mut values,
+        );
+    }
+}
+
+/// Samples a loaded table with every interpolation and wrap mode at a few `(u, v)`,
+/// including out-of-range, huge and tiny coordinates.
+pub fn sample_table(table: &proctex_tables::Table) {
+    use proctex_tables::{Interpolation, TableSampler, WrapMode};
+    let _ = table.mean();
+    let _ = table.texel4(table.width() - 1, table.height() - 1);
+    const UV: [[f32; 2]; 6] = [
+        [0.0, 0.0],
+        [0.5, 0.5],
+        [1.0, 1.0],
+        [-0.3, 1.7],
+        [1e30, -1e30],
+        [1e-30, 1e-45],
+    ];
+    let small = table.width() * table.height() <= 1 << 16;
+    for interp in [
+        Interpolation::Nearest,
+        Interpolation::Bilinear,
+        Interpolation::CatmullRom,
+        Interpolation::BSpline,
+    ] {
+        // The B-spline prefilter touches every texel; keep it to small tables for speed.
+        if interp == Interpolation::BSpline && !small {
+            continue;
+        }
+        for wrap in [WrapMode::REPEAT, WrapMode::CLAMP, WrapMode::MIRROR] {
+            let sampler = TableSampler::new(table.clone(), interp, wrap);
+            for [u, v] in UV {
+                let _ = sampler.eval(u, v);
+            }
+        }
+    }
+}
