@@ -173,15 +173,42 @@ pub fn parse_obj(text: &str) -> Result<Mesh, ObjError> {
     Mesh::with_attribute_indices(pos, nrm, tex, tris, tri_n, tri_t).map_err(ObjError::Mesh)
 }
 
-/// Reads and parses an OBJ file.
+/// The largest OBJ file [`load_obj`] reads: 1 GiB.
+pub const MAX_OBJ_BYTES: u64 = 1 << 30;
+
+/// Reads and parses an OBJ file: a regular file of at most [`MAX_OBJ_BYTES`] (a device such
+/// as `/dev/zero` or a FIFO, which a scene file may name, is refused instead of being read
+/// forever).
 ///
 /// # Errors
-/// An I/O error as [`ObjError::Syntax`] at line 0, or any error of [`parse_obj`].
+/// An I/O error or a refused file as [`ObjError::Syntax`] at line 0, or any error of
+/// [`parse_obj`].
 pub fn load_obj(path: &std::path::Path) -> Result<Mesh, ObjError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ObjError::Syntax {
+    use std::io::Read;
+    let fail = |why: String| ObjError::Syntax {
         line: 0,
-        message: format!("cannot read {}: {e}", path.display()),
-    })?;
+        message: format!("cannot read {}: {why}", path.display()),
+    };
+    // Checked before opening too: opening a FIFO blocks until someone writes to it.
+    let regular = |m: std::fs::Metadata| {
+        if !m.is_file() {
+            Err(fail("not a regular file".into()))
+        } else if m.len() > MAX_OBJ_BYTES {
+            Err(fail(format!(
+                "the file is {} bytes, more than the {MAX_OBJ_BYTES} a mesh may have",
+                m.len()
+            )))
+        } else {
+            Ok(())
+        }
+    };
+    regular(std::fs::metadata(path).map_err(|e| fail(e.to_string()))?)?;
+    let file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
+    regular(file.metadata().map_err(|e| fail(e.to_string()))?)?;
+    let mut text = String::new();
+    file.take(MAX_OBJ_BYTES)
+        .read_to_string(&mut text)
+        .map_err(|e| fail(e.to_string()))?;
     parse_obj(&text)
 }
 
@@ -189,6 +216,22 @@ pub fn load_obj(path: &std::path::Path) -> Result<Mesh, ObjError> {
 mod tests {
     use super::*;
     use crate::math::Ray;
+
+    #[test]
+    fn devices_and_folders_are_refused() {
+        for p in ["/dev/zero", "/"] {
+            let path = std::path::Path::new(p);
+            if !path.exists() {
+                continue;
+            }
+            match load_obj(path) {
+                Err(ObjError::Syntax { line: 0, message }) => {
+                    assert!(message.contains("not a regular file"), "{message}");
+                }
+                other => panic!("{p}: {other:?}"),
+            }
+        }
+    }
 
     #[test]
     fn all_reference_forms() {

@@ -58,10 +58,10 @@ const NODES: &[(&str, &str)] = &[
     ("simplex4", "type = \"simplex\"\ndimensions = 4\nfrequency = 3.0"),
     ("value", "type = \"value\"\nfrequency = 7.0\ninterpolation = \"quintic\""),
     ("white", "type = \"white\"\nfrequency = 9.0"),
-    ("perlin_classic", "type = \"perlin\"\nvariant = \"classic\"\nfrequency = 5.0"),
+    ("perlin_seed", "type = \"perlin\"\nvariant = \"seed\"\nfrequency = 5.0"),
     ("rd_turing", "type = \"reaction_diffusion\"\nmodel = \"turing\"\nsize = 32\nsteps = 300"),
     ("rd_gray_scott", "type = \"reaction_diffusion\"\npreset = \"stripes\"\nsize = 32\nsteps = 300"),
-    ("warp", "type = \"warp\"\nsource = { type = \"checker\", frequency = 4.0 }\ndx = { type = \"perlin\", frequency = 3.0 }\nstrength = 0.2"),
+    ("warp", "type = \"warp\"\nsource = { type = \"checker\", frequency = 4.0 }\ndx = { type = \"perlin\", frequency = 3.0 }\ndy = { type = \"value\", frequency = 3.0 }\nstrength = 0.2"),
     ("transform", "type = \"transform\"\nsource = { type = \"stripes_aa\", frequency = 6.0 }\nrotate = [0.0, 0.0, 33.0]\nscale = 1.7"),
 ];
 
@@ -82,7 +82,12 @@ fn fingerprints(threads: usize, tile: usize) -> String {
             ..Default::default()
         };
         let r = render_output(graph.output(None).unwrap(), &opts, &|_, _| {}).unwrap();
-        writeln!(out, "render node:{name} out 40x24 {:016x}", hash_f32(&r.data)).unwrap();
+        writeln!(
+            out,
+            "render node:{name} out 40x24 {:016x}",
+            hash_f32(&r.data)
+        )
+        .unwrap();
     }
     let scratch = tempfile::tempdir().unwrap();
     for p in PRESETS {
