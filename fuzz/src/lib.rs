@@ -1,7 +1,7 @@
 //! Shared helpers of the proctex fuzz targets.
 
 use proctex_graph::error::Source;
-use proctex_graph::{document, source, Document, Graph};
+use proctex_graph::{document, source, Budget, CompileOptions, Document, Graph};
 
 /// Points every compiled output is evaluated at: the origin, negative, huge, tiny and
 /// mixed coordinates (all finite).
@@ -25,6 +25,19 @@ pub enum Format {
     Json,
 }
 
+/// The compile options of the graph targets: the default per-sample budget, and a setup
+/// budget of 10⁸ (the `skin` preset's simulation is 4.9·10⁷): a simulation the default
+/// budget admits may take seconds, minutes under AddressSanitizer, which libFuzzer would
+/// report as a hang although it is bounded work.
+pub const FUZZ_OPTIONS: CompileOptions = CompileOptions {
+    tileable: false,
+    loop_time: None,
+    budget: Budget {
+        sample_cost: Budget::DEFAULT.sample_cost,
+        setup_cost: 1.0e8,
+    },
+};
+
 /// Parses `text` as `format`, validates and compiles it, evaluates every output at
 /// [`AWKWARD_POINTS`] (one at a time and as one block) and checks that the TOML the
 /// document writes parses back. Every `Err` is fine; panics are the bugs.
@@ -41,7 +54,7 @@ pub fn graph(text: &str, format: Format) {
     let Ok(doc) = document::from_raw(src, &raw) else {
         return;
     };
-    let graph = match Graph::compile(&doc) {
+    let graph = match Graph::compile_with(&doc, &FUZZ_OPTIONS) {
         Ok(g) => g,
         Err(e) => {
             // Error messages must render without panicking.
