@@ -168,7 +168,7 @@ fn nominal_range(doc: &Document, node: &NodeDef, depth: usize) -> [f64; 2] {
 }
 
 /// The error for an output whose compile passed the per-sample budget at `at`'s node: the
-/// budget, the figure counted so far, and the whole output's upper-bound [`estimate`].
+/// budget, the figure counted so far, and the document's [`estimate`] of the whole output.
 fn over_budget(
     doc: &Document,
     output: &str,
@@ -178,12 +178,16 @@ fn over_budget(
 ) -> GraphError {
     let whole = estimate(doc, root);
     let node = at.node.clone().unwrap_or_default();
+    let size = if whole > budget.sample_cost {
+        format!("an estimated {} units", figure(whole))
+    } else {
+        format!("more than {} units", figure(budget.sample_cost))
+    };
     GraphError::new(
         ErrorKind::LimitExceeded,
         format!(
-            "output '{output}' costs too much work per sample: an estimated {} units (the \
-             budget is {}); compiling passed the budget at node '{node}' ({})",
-            figure(whole.max(budget.sample_cost)),
+            "output '{output}' costs too much work per sample: {size} (the budget is {}); \
+             compiling passed the budget at node '{node}' ({})",
             figure(budget.sample_cost),
             at.message
         ),

@@ -8,7 +8,7 @@
 ///
 /// Returns `Ok(None)` for a blank line, `Ok(Some(point))` for 2 to 4 numbers (`z` and `t`
 /// default to 0). Numbers are read as Rust `f32` literals, so `inf`, `NaN` and `1e40`
-/// (which rounds to infinity) are accepted as they are today.
+/// (which rounds to infinity) are accepted.
 ///
 /// ```
 /// use proctex::sample::parse_point_line;
