@@ -86,6 +86,13 @@ pub fn compile_within(
     )?)
 }
 
+/// Checks the options and the frame size, then compiles `doc` for them.
+fn checked_compile(doc: &Document, opts: &AnimateOptions) -> Result<Graph, Error> {
+    check(opts)?;
+    check_size(opts.width, opts.height, 3, Depth::Eight)?;
+    compile_within(doc, opts.loop_period, opts.budget)
+}
+
 fn check(opts: &AnimateOptions) -> Result<(), Error> {
     if opts.frames == 0 {
         return Err(Error::Size("an animation needs at least one frame".into()));
@@ -143,9 +150,7 @@ pub fn render_frames(
     opts: &AnimateOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<Vec<u8>>, Error> {
-    check(opts)?;
-    check_size(opts.width, opts.height, 3, Depth::Eight)?;
-    let graph = compile_within(doc, opts.loop_period, opts.budget)?;
+    let graph = checked_compile(doc, opts)?;
     let output = graph.output(opts.output.as_deref())?;
     let mut frames = Vec::with_capacity(opts.frames);
     for k in 0..opts.frames {
@@ -167,9 +172,7 @@ pub fn animate(
     opts: &AnimateOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<(), Error> {
-    check(opts)?;
-    check_size(opts.width, opts.height, 3, Depth::Eight)?;
-    let graph = compile_within(doc, opts.loop_period, opts.budget)?;
+    let graph = checked_compile(doc, opts)?;
     let output = graph.output(opts.output.as_deref())?;
     let anim = AnimOptions::with_fps(opts.fps);
     let mut failed = None;

@@ -65,6 +65,18 @@ const NODES: &[(&str, &str)] = &[
     ("transform", "type = \"transform\"\nsource = { type = \"stripes_aa\", frequency = 6.0 }\nrotate = [0.0, 0.0, 33.0]\nscale = 1.7"),
 ];
 
+/// The hash of a 40×24 render of `output` on `threads` threads in `tile`-pixel tiles.
+fn render_hash(output: &proctex::graph::CompiledOutput, threads: usize, tile: usize) -> u64 {
+    let opts = RenderOptions {
+        width: 40,
+        height: 24,
+        threads: Some(threads),
+        tile,
+        ..Default::default()
+    };
+    hash_f32(&render_output(output, &opts, &|_, _| {}).unwrap().data)
+}
+
 /// The fingerprint list as this build computes it, one `kind preset item size hash` line
 /// each, with renders on `threads` threads in `tile`-pixel tiles.
 fn fingerprints(threads: usize, tile: usize) -> String {
@@ -74,42 +86,16 @@ fn fingerprints(threads: usize, tile: usize) -> String {
             format!("format = \"proctex/1\"\nseed = 5\n\n[nodes.n]\n{node}\n\n[outputs.out]\nnode = \"n\"\n");
         let doc = proctex::parse(&text, Some(name)).unwrap();
         let graph = proctex::Graph::compile(&doc).unwrap_or_else(|e| panic!("{e}"));
-        let opts = RenderOptions {
-            width: 40,
-            height: 24,
-            threads: Some(threads),
-            tile,
-            ..Default::default()
-        };
-        let r = render_output(graph.output(None).unwrap(), &opts, &|_, _| {}).unwrap();
-        writeln!(
-            out,
-            "render node:{name} out 40x24 {:016x}",
-            hash_f32(&r.data)
-        )
-        .unwrap();
+        let h = render_hash(graph.output(None).unwrap(), threads, tile);
+        writeln!(out, "render node:{name} out 40x24 {h:016x}").unwrap();
     }
     let scratch = tempfile::tempdir().unwrap();
     for p in PRESETS {
         let doc = p.document().unwrap();
         let graph = proctex::Graph::compile(&doc).unwrap();
         for o in graph.outputs() {
-            let opts = RenderOptions {
-                width: 40,
-                height: 24,
-                threads: Some(threads),
-                tile,
-                ..Default::default()
-            };
-            let r = render_output(o, &opts, &|_, _| {}).unwrap();
-            writeln!(
-                out,
-                "render {} {} 40x24 {:016x}",
-                p.name,
-                o.name,
-                hash_f32(&r.data)
-            )
-            .unwrap();
+            let h = render_hash(o, threads, tile);
+            writeln!(out, "render {} {} 40x24 {h:016x}", p.name, o.name).unwrap();
         }
         if let Ok(material) = GraphMaterial::new(&graph) {
             let settings = PreviewSettings {
