@@ -14,6 +14,7 @@ use proctex_textures::color::{parse_hex, Rgb};
 use crate::document::{Document, NodeDef, Value};
 use crate::error::{ErrorKind, GraphError};
 use crate::limits::{self, estimate, figure, Budget};
+use crate::material::Role;
 use crate::program::{Op, Program, PtReg, SharedField, ValReg};
 use crate::registry::{self, DefaultValue, NodeSpec, ParamKind, RangeRule};
 use crate::validate::validate;
@@ -22,6 +23,8 @@ use crate::validate::validate;
 #[derive(Clone, Debug)]
 pub struct Graph {
     outputs: Vec<CompiledOutput>,
+    /// The document's `[material]` bindings: (role, index into `outputs`).
+    material: Vec<(Role, usize)>,
 }
 
 /// One compiled output.
@@ -112,7 +115,12 @@ impl Graph {
                     .or_else(|| (result.channels == 1).then(|| nominal_range(doc, node, 0))),
             });
         }
-        Ok(Graph { outputs })
+        let material = doc
+            .material
+            .iter()
+            .filter_map(|b| Some((b.role, outputs.iter().position(|o| o.name == b.output)?)))
+            .collect();
+        Ok(Graph { outputs, material })
     }
 
     /// The output called `name`, or the first output for `None`.
@@ -129,6 +137,25 @@ impl Graph {
                 )
             }),
         }
+    }
+
+    /// The output that plays `role` in a material (see [`crate::material`]): the one the
+    /// document's `[material]` table binds, else the first output named by
+    /// [`Role::conventional_names`] (for [`Role::BaseColor`], then the first colour output).
+    #[must_use]
+    pub fn role(&self, role: Role) -> Option<&CompiledOutput> {
+        if let Some(&(_, i)) = self.material.iter().find(|(r, _)| *r == role) {
+            return self.outputs.get(i);
+        }
+        let by_name = role
+            .conventional_names()
+            .iter()
+            .find_map(|n| self.outputs.iter().find(|o| o.name == *n));
+        by_name.or_else(|| {
+            (role == Role::BaseColor)
+                .then(|| self.outputs.iter().find(|o| o.program.channels() == 3))
+                .flatten()
+        })
     }
 
     /// All outputs, in document order.

@@ -16,6 +16,9 @@
 //! [outputs.color]               # one or more named outputs
 //! node = "rough"
 //! range = [-1.0, 1.0]           # optional: the scalar range mapped to black..white
+//!
+//! [material]                    # optional: material roles played by outputs
+//! height = "color"              # (see `crate::material`)
 //! ```
 //!
 //! This module turns the raw tree into a [`Document`] (checking the document's own
@@ -23,6 +26,7 @@
 //! [`crate::validate`].
 
 use crate::error::{ErrorKind, GraphError, Source, Span};
+use crate::material::{Role, RoleBinding};
 use crate::source::{Raw, RawKind};
 
 /// The format version this build reads and writes.
@@ -39,6 +43,8 @@ pub struct Document {
     pub nodes: Vec<NodeDef>,
     /// The named outputs, in document order.
     pub outputs: Vec<OutputDef>,
+    /// The `[material]` table: roles bound to outputs, in document order.
+    pub material: Vec<RoleBinding>,
     /// The text it came from (ignored by equality).
     pub source: Source,
 }
@@ -372,6 +378,41 @@ fn convert_output(source: &Source, name: &str, raw: &Raw) -> Result<OutputDef, G
     })
 }
 
+fn convert_material(source: &Source, raw: &Raw) -> Result<Vec<RoleBinding>, GraphError> {
+    let mut roles: Vec<RoleBinding> = Vec::new();
+    for (k, ks, v) in table(source, raw, "'material'")? {
+        let key = format!("material.{k}");
+        let Some(role) = Role::from_key(k) else {
+            return Err(GraphError::new(
+                ErrorKind::UnknownKey,
+                format!(
+                    "unknown material role '{k}' (valid: {})",
+                    Role::valid_keys()
+                ),
+            )
+            .key(&key)
+            .at(source, ks));
+        };
+        let RawKind::Str(output) = &v.kind else {
+            return Err(GraphError::new(
+                ErrorKind::TypeMismatch,
+                format!(
+                    "material role '{k}' must name an output as a string, found {}",
+                    v.kind.describe()
+                ),
+            )
+            .key(&key)
+            .at(source, &v.span));
+        };
+        roles.push(RoleBinding {
+            role,
+            output: output.clone(),
+            span: v.span.clone(),
+        });
+    }
+    Ok(roles)
+}
+
 /// Builds a document from a raw tree, checking the document-level structure.
 pub fn from_raw(source: Source, raw: &Raw) -> Result<Document, GraphError> {
     let top = table(&source, raw, "the document")?;
@@ -380,6 +421,7 @@ pub fn from_raw(source: Source, raw: &Raw) -> Result<Document, GraphError> {
     let mut description = String::new();
     let mut nodes = Vec::new();
     let mut outputs = Vec::new();
+    let mut material = Vec::new();
     for (k, ks, v) in top {
         match k.as_str() {
             "format" => match &v.kind {
@@ -443,10 +485,11 @@ pub fn from_raw(source: Source, raw: &Raw) -> Result<Document, GraphError> {
                     outputs.push(convert_output(&source, name, o)?);
                 }
             }
+            "material" => material = convert_material(&source, v)?,
             _ => {
                 return Err(GraphError::new(
                     ErrorKind::UnknownKey,
-                    format!("unknown key '{k}' (valid: format, seed, description, nodes, outputs)"),
+                    format!("unknown key '{k}' (valid: format, seed, description, nodes, outputs, material)"),
                 )
                 .key(k)
                 .at(&source, ks))
@@ -472,6 +515,7 @@ pub fn from_raw(source: Source, raw: &Raw) -> Result<Document, GraphError> {
         seed,
         nodes,
         outputs,
+        material,
         source,
     })
 }
@@ -552,6 +596,13 @@ impl Document {
             outputs[o.name.as_str()] = Item::Table(t);
         }
         doc["outputs"] = Item::Table(outputs);
+        if !self.material.is_empty() {
+            let mut t = Table::new();
+            for b in &self.material {
+                t[b.role.key()] = value(b.output.as_str());
+            }
+            doc["material"] = Item::Table(t);
+        }
         doc.to_string()
     }
 }

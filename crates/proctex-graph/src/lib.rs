@@ -38,6 +38,7 @@ pub mod compile;
 pub mod document;
 pub mod error;
 pub mod limits;
+pub mod material;
 mod nodes;
 pub mod program;
 pub mod registry;
@@ -49,6 +50,7 @@ pub use compile::{CompileOptions, CompiledOutput, Graph};
 pub use document::Document;
 pub use error::{ErrorKind, GraphError, Source};
 pub use limits::Budget;
+pub use material::Role;
 
 /// Parses a document from TOML or JSON text (JSON when the first non-blank character is
 /// `{`). `file` names the file in error messages.

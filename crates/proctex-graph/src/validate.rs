@@ -669,6 +669,48 @@ pub fn validate(doc: &Document) -> Result<HashMap<String, ValueType>, GraphError
             .at(&doc.source, &o.node_span));
         }
     }
+    for b in &doc.material {
+        let key = format!("material.{}", b.role.key());
+        let Some(o) = doc.output(&b.output) else {
+            let valid: Vec<&str> = doc.outputs.iter().map(|o| o.name.as_str()).collect();
+            return Err(GraphError::new(
+                ErrorKind::UnknownOutput,
+                format!(
+                    "material role '{}' names undefined output '{}' (valid: {})",
+                    b.role.key(),
+                    b.output,
+                    valid.join(", ")
+                ),
+            )
+            .key(&key)
+            .at(&doc.source, &b.span));
+        };
+        if let Some(Some(t)) = c.state.get(o.node.as_str()) {
+            let need = b.role.value_type();
+            if *t != need {
+                return Err(GraphError::new(
+                    ErrorKind::TypeMismatch,
+                    format!(
+                        "material role '{}' needs a {} output; output '{}' is a {}",
+                        b.role.key(),
+                        need.name(),
+                        o.name,
+                        t.name()
+                    ),
+                )
+                .key(&key)
+                .at(&doc.source, &b.span));
+            }
+        }
+        if doc.material.iter().filter(|m| m.role == b.role).count() > 1 {
+            return Err(GraphError::new(
+                ErrorKind::Structure,
+                format!("material role '{}' is bound twice", b.role.key()),
+            )
+            .key(&key)
+            .at(&doc.source, &b.span));
+        }
+    }
     Ok(c.state
         .into_iter()
         .filter_map(|(k, v)| v.map(|t| (k.to_string(), t)))

@@ -28,6 +28,7 @@ pub mod anim;
 pub mod bspline;
 pub mod color_space;
 pub mod ewa;
+pub mod ktx2;
 pub mod load;
 pub mod mipmap;
 pub mod sample;

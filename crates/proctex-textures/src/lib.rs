@@ -18,6 +18,7 @@
 // Kernels index several per-axis arrays in lock step; range loops say that best.
 #![allow(clippy::needless_range_loop)]
 
+pub mod ambient_occlusion;
 pub mod bump;
 pub mod color;
 pub mod color_ramp;

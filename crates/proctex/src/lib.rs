@@ -6,6 +6,7 @@ pub mod animate;
 pub mod bake;
 pub mod font;
 pub mod gallery;
+pub mod gltf;
 pub mod material;
 pub mod output;
 pub mod presets;

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use proctex::bake::{bake_document, BakeOptions, HeightFormat, DEFAULT_STRENGTH};
+use proctex::gltf::PreviewMesh;
 use proctex::textures::normal_map::NormalMapConvention;
 
 use super::{input, progress};
@@ -23,6 +24,15 @@ pub(crate) enum HeightArg {
     Png,
     /// height.exr, 32-bit float, raw values.
     Exr,
+}
+
+/// The glTF preview mesh, as spelled on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum MeshArg {
+    /// A UV sphere.
+    Sphere,
+    /// A square plane facing +Y.
+    Plane,
 }
 
 /// Arguments of `proctex bake`.
@@ -52,6 +62,27 @@ pub(crate) struct Args {
     /// The height map's format.
     #[arg(long, value_enum, default_value = "png")]
     height_format: HeightArg,
+    /// Also write ambient occlusion computed from the height field (occlusion.png, the R
+    /// channel of orm.png).
+    #[arg(long)]
+    ao: bool,
+    /// Also write orm.png: R occlusion, G roughness, B metallic (implied by --gltf, --glb,
+    /// --ktx2).
+    #[arg(long)]
+    orm: bool,
+    /// Also write a glTF 2.0 asset: material.gltf + material.bin, a metallic-roughness
+    /// material using the maps on a preview mesh.
+    #[arg(long)]
+    gltf: bool,
+    /// Also write material.glb: the glTF asset in one binary file, images embedded.
+    #[arg(long)]
+    glb: bool,
+    /// Also write KTX 2.0 textures (RGBA8, full mip chain) of the maps the material uses.
+    #[arg(long)]
+    ktx2: bool,
+    /// The glTF preview mesh.
+    #[arg(long, value_enum, default_value = "sphere")]
+    mesh: MeshArg,
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
     threads: Option<u32>,
@@ -76,6 +107,15 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             HeightArg::Exr => HeightFormat::Exr,
         },
         budget: super::budget(),
+        ao: args.ao,
+        orm: args.orm,
+        gltf: args.gltf,
+        glb: args.glb,
+        ktx2: args.ktx2,
+        mesh: match args.mesh {
+            MeshArg::Sphere => PreviewMesh::Sphere,
+            MeshArg::Plane => PreviewMesh::Plane,
+        },
     };
     let bar = progress::bar(args.quiet, "tiles");
     let report = bake_document(&doc, &args.out, &opts, &|map, done, total| {
