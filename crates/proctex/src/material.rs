@@ -65,7 +65,7 @@ use std::str::FromStr;
 
 use proctex_fields::Points;
 use proctex_graph::program::{Program, Scratch};
-use proctex_graph::{CompiledOutput, Graph};
+use proctex_graph::{CompiledOutput, Graph, Role};
 use proctex_render::{ShadingContext, SurfaceSample, SurfaceShader, Transform, Vec3};
 use proctex_textures::context::TextureEvalContext;
 use proctex_textures::mapping::{
@@ -216,12 +216,12 @@ fn eval(program: &Program, pts: &[[f32; 4]], out: &mut [f32]) {
     });
 }
 
-fn scalar_output(graph: &Graph, name: &str) -> Result<Option<Program>, MaterialError> {
-    match graph.outputs().iter().find(|o| o.name == name) {
+fn scalar_output(graph: &Graph, role: Role) -> Result<Option<Program>, MaterialError> {
+    match graph.role(role) {
         None => Ok(None),
         Some(o) if o.program.channels() == 1 => Ok(Some(o.program.clone())),
-        Some(_) => Err(MaterialError::NotScalar {
-            output: name.to_string(),
+        Some(o) => Err(MaterialError::NotScalar {
+            output: o.name.clone(),
         }),
     }
 }
@@ -231,8 +231,10 @@ fn v3(p: Vec3) -> [f32; 3] {
 }
 
 impl GraphMaterial {
-    /// The material of `graph`: colour from `color` (else the first output), `kD`, `kS`,
-    /// `h` from `kd`, `ks`, `h` and bump from `height` when present; solid mapping, bump
+    /// The material of `graph`: colour from the `base_color` role (`color`, else the first
+    /// colour output, else the first output), `kD`, `kS`, `h` from the roles `kd`, `ks`, `h`
+    /// and bump from `height` when present (roles as the document's `[material]` table
+    /// binds them, else outputs of those names: [`Graph::role`]); solid mapping, bump
     /// strength [`DEFAULT_BUMP`], time 0.
     ///
     /// # Errors
@@ -240,9 +242,7 @@ impl GraphMaterial {
     /// [`MaterialError::NotScalar`] when `kd`, `ks`, `h` or `height` is a colour.
     pub fn new(graph: &Graph) -> Result<Self, MaterialError> {
         let colour: &CompiledOutput = graph
-            .outputs()
-            .iter()
-            .find(|o| o.name == "color")
+            .role(Role::BaseColor)
             .or_else(|| graph.outputs().first())
             .ok_or(MaterialError::NoOutput)?;
         Ok(GraphMaterial {
@@ -254,10 +254,10 @@ impl GraphMaterial {
                     None
                 },
             },
-            kd: scalar_output(graph, "kd")?,
-            ks: scalar_output(graph, "ks")?,
-            h: scalar_output(graph, "h")?,
-            height: scalar_output(graph, "height")?,
+            kd: scalar_output(graph, Role::Kd)?,
+            ks: scalar_output(graph, Role::Ks)?,
+            h: scalar_output(graph, Role::H)?,
+            height: scalar_output(graph, Role::Height)?,
             mapping: MaterialMapping::Solid,
             bump: DEFAULT_BUMP,
             time: 0.0,
