@@ -78,38 +78,51 @@ pub fn ambient_occlusion(height: &Table, opt: &AoOptions) -> Table {
         1.0
     };
     let step = radius / m as f32;
-    let dirs: Vec<[f32; 2]> = (0..n)
-        .map(|k| {
+    // Every texel looks along the same offsets, so the integer part and the bilinear weights
+    // of each (azimuth, step) sample are computed once: `(di, dj, fx, fy, 1/r)`.
+    let taps: Vec<(i64, i64, f32, f32, f32)> = (0..n)
+        .flat_map(|k| {
             let a = 2.0 * core::f64::consts::PI * k as f64 / n as f64;
-            [libm::cos(a) as f32, libm::sin(a) as f32]
+            let d = [libm::cos(a) as f32, libm::sin(a) as f32];
+            (1..=m).map(move |s| {
+                let r = s as f32 * step;
+                let (x, y) = (r * d[0], r * d[1]);
+                let (x0, y0) = (x.floor(), y.floor());
+                (x0 as i64, y0 as i64, x - x0, y - y0, 1.0 / r)
+            })
         })
         .collect();
+    // The heights with a border of `pad` texels filled through the wrap, `j` from the bottom,
+    // so the inner loop reads without wrapping.
+    let pad = radius.ceil() as usize + 2;
+    let (pw, ph) = (w + 2 * pad, h + 2 * pad);
     let data = height.data();
-    // Height at texel (i, j), `j` from the bottom, through the wrap.
-    let at = |i: i64, j: i64| {
-        let (i, j) = (opt.wrap.u.index(i, w), opt.wrap.v.index(j, h));
-        data[height.offset(i, j)]
-    };
-    let bilinear = |x: f32, y: f32| {
-        let (x0, y0) = (x.floor(), y.floor());
-        let (fx, fy) = (x - x0, y - y0);
-        let (i, j) = (x0 as i64, y0 as i64);
-        let a = at(i, j) + fx * (at(i + 1, j) - at(i, j));
-        let b = at(i, j + 1) + fx * (at(i + 1, j + 1) - at(i, j + 1));
-        a + fy * (b - a)
-    };
+    let mut padded = vec![0.0f32; pw * ph];
+    for jp in 0..ph {
+        let j = opt.wrap.v.index(jp as i64 - pad as i64, h);
+        for ip in 0..pw {
+            let i = opt.wrap.u.index(ip as i64 - pad as i64, w);
+            padded[jp * pw + ip] = data[height.offset(i, j)];
+        }
+    }
     let mut out = vec![0.0f32; w * h];
     out.par_chunks_mut(w).enumerate().for_each(|(row, line)| {
         let j = h - 1 - row;
         for (i, o) in line.iter_mut().enumerate() {
-            let h0 = at(i as i64, j as i64);
+            let at = |di: i64, dj: i64| {
+                let ip = (i + pad) as i64 + di;
+                let jp = (j + pad) as i64 + dj;
+                padded[jp as usize * pw + ip as usize]
+            };
+            let h0 = at(0, 0);
             let mut sum = 0.0f32;
-            for d in &dirs {
+            for taps in taps.chunks_exact(m) {
                 let mut t = 0.0f32;
-                for k in 1..=m {
-                    let r = k as f32 * step;
-                    let hq = bilinear(i as f32 + r * d[0], j as f32 + r * d[1]);
-                    t = t.max(s * (hq - h0) / r);
+                for &(di, dj, fx, fy, inv_r) in taps {
+                    let a = at(di, dj) + fx * (at(di + 1, dj) - at(di, dj));
+                    let b = at(di, dj + 1) + fx * (at(di + 1, dj + 1) - at(di, dj + 1));
+                    let hq = a + fy * (b - a);
+                    t = t.max(s * (hq - h0) * inv_r);
                 }
                 sum += 1.0 / (1.0 + t * t);
             }

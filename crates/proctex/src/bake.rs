@@ -611,7 +611,7 @@ fn encode_files(dir: &Path, maps: &[Map], opts: &BakeOptions) -> Result<Vec<File
             let levels = ktx2::mip_chain(&table, m.space)?;
             let name = m.name.replace(".png", ".ktx2");
             files.push(File {
-                source: format!("{} ({} mip levels)", m.name, levels.len()),
+                source: format!("{}, {} mip levels", m.name, levels.len()),
                 content: Content::Bytes(ktx2::encode(&levels, m.space)?),
                 name,
             });
