@@ -1,7 +1,7 @@
 //! Shared helpers of the proctex fuzz targets.
 
 use proctex_graph::error::Source;
-use proctex_graph::{document, source, Budget, CompileOptions, Document, Graph};
+use proctex_graph::{document, source, Budget, CompileOptions, Document, FileAccess, Graph};
 
 /// Points every compiled output is evaluated at: the origin, negative, huge, tiny and
 /// mixed coordinates (all finite).
@@ -36,6 +36,7 @@ pub const FUZZ_OPTIONS: CompileOptions = CompileOptions {
         sample_cost: Budget::DEFAULT.sample_cost,
         setup_cost: 1.0e8,
     },
+    files: FileAccess::Denied,
 };
 
 /// Parses `text` as `format`, validates and compiles it, evaluates every output at

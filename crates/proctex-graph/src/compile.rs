@@ -39,8 +39,67 @@ pub struct CompiledOutput {
     pub range: Option<[f64; 2]>,
 }
 
+/// Which files `image` nodes may read.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub enum FileAccess {
+    /// Any path the process can read; relative paths are relative to the working
+    /// directory (the command line).
+    #[default]
+    Any,
+    /// None: an `image` node is an error ([`ErrorKind::Forbidden`]).
+    Denied,
+    /// Only files below this folder: a relative path is resolved against it; absolute
+    /// paths, `..` components and symbolic links that lead outside it are refused
+    /// ([`ErrorKind::Forbidden`]).
+    Under(std::path::PathBuf),
+}
+
+impl FileAccess {
+    /// The file `path` names under this policy.
+    ///
+    /// # Errors
+    /// [`ErrorKind::Forbidden`] when the policy refuses it (the message says why).
+    pub fn resolve(&self, path: &str) -> Result<std::path::PathBuf, GraphError> {
+        use std::path::{Component, Path};
+        let forbid = |why: String| GraphError::new(ErrorKind::Forbidden, why);
+        match self {
+            FileAccess::Any => Ok(Path::new(path).to_path_buf()),
+            FileAccess::Denied => Err(forbid(format!(
+                "cannot read '{path}': file access is not allowed here"
+            ))),
+            FileAccess::Under(dir) => {
+                let p = Path::new(path);
+                if p.is_absolute() || p.has_root() {
+                    return Err(forbid(format!(
+                        "cannot read '{path}': absolute paths are not allowed (give a path \
+                         relative to the assets folder)"
+                    )));
+                }
+                if p.components().any(|c| matches!(c, Component::ParentDir | Component::Prefix(_))) {
+                    return Err(forbid(format!(
+                        "cannot read '{path}': '..' is not allowed (give a path inside the \
+                         assets folder)"
+                    )));
+                }
+                let joined = dir.join(p);
+                let (Ok(real), Ok(root)) = (joined.canonicalize(), dir.canonicalize()) else {
+                    // A missing file: the loader reports it (with the path as given).
+                    return Ok(joined);
+                };
+                if !real.starts_with(&root) {
+                    return Err(forbid(format!(
+                        "cannot read '{path}': it leads outside the assets folder (a symbolic \
+                         link)"
+                    )));
+                }
+                Ok(real)
+            }
+        }
+    }
+}
+
 /// Options of [`Graph::compile_with`].
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct CompileOptions {
     /// Make the output tile over the domain square: every lattice noise gets the integer
     /// period (in cells) that makes it repeat with period 1 in x and y — `frequency` times
@@ -61,6 +120,8 @@ pub struct CompileOptions {
     /// or a document whose one-time compile work, is over it is an error naming the
     /// estimate, the budget and the node, found before the work is done.
     pub budget: Budget,
+    /// Which files `image` nodes may read.
+    pub files: FileAccess,
 }
 
 impl Graph {
@@ -89,6 +150,7 @@ impl Graph {
                 time_rate: HashMap::from([(PtReg::INPUT, Some([0.0, 0.0, 0.0, 1.0]))]),
                 tileable: options.tileable,
                 loop_time: options.loop_time,
+                files: &options.files,
             };
             let node = doc.node(&o.node).ok_or_else(|| {
                 GraphError::new(
@@ -226,6 +288,7 @@ struct Compiler<'d> {
     doc: &'d Document,
     index: &'d HashMap<&'d str, usize>,
     budget: Budget,
+    files: &'d FileAccess,
     /// Units of work per sample counted so far ([`crate::limits`]).
     cost: f64,
     /// Units of one-time work counted so far, over every output.
@@ -398,6 +461,14 @@ impl<'d> NodeCtx<'_, 'd> {
     #[must_use]
     pub fn seed(&self) -> u32 {
         self.seed
+    }
+
+    /// The file `path` names under the compile's [`FileAccess`].
+    ///
+    /// # Errors
+    /// [`ErrorKind::Forbidden`] when the policy refuses it.
+    pub fn file(&self, path: &str) -> Result<std::path::PathBuf, GraphError> {
+        self.c.files.resolve(path)
     }
 
     /// The node's name.

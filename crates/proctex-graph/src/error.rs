@@ -35,6 +35,9 @@ pub enum ErrorKind {
     /// The document is over one of the bounds of [`crate::limits`]: too many nodes, inputs
     /// nested too deep, or more work per sample or while compiling than the budget allows.
     LimitExceeded,
+    /// A file the compile's [`crate::compile::FileAccess`] does not allow (an absolute path,
+    /// `..`, a link out of the assets folder, or any file where none may be read).
+    Forbidden,
 }
 
 /// A graph error with its location.

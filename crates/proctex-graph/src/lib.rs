@@ -46,7 +46,7 @@ pub mod render;
 pub mod source;
 pub mod validate;
 
-pub use compile::{CompileOptions, CompiledOutput, Graph};
+pub use compile::{CompileOptions, CompiledOutput, FileAccess, Graph};
 pub use document::Document;
 pub use error::{ErrorKind, GraphError, Source};
 pub use limits::Budget;

@@ -127,6 +127,7 @@ fn render_frame(
         z: opts.z,
         t: frame_time(k, opts.fps),
         depth: Depth::Eight,
+        ..RenderOptions::default()
     };
     let raster = to_display(output, render_output(output, &ro, &|_, _| {})?);
     let colour = raster.channels == 3;

@@ -69,6 +69,9 @@ pub struct RenderOptions {
     pub t: f32,
     /// Bits per channel for PNG.
     pub depth: Depth,
+    /// The domain window `[x0, y0, x1, y1]` the image covers (x to the right, y up; row 0
+    /// at `y1`): the unit square by default.
+    pub window: [f32; 4],
 }
 
 impl Default for RenderOptions {
@@ -81,6 +84,7 @@ impl Default for RenderOptions {
             z: 0.0,
             t: 0.0,
             depth: Depth::Eight,
+            window: [0.0, 0.0, 1.0, 1.0],
         }
     }
 }
@@ -188,6 +192,35 @@ pub fn check_size(width: usize, height: usize, channels: usize, depth: Depth) ->
     Ok(())
 }
 
+/// Parses a domain window `X0,Y0,X1,Y1` (four finite numbers, `X0 ≠ X1`, `Y0 ≠ Y1`; a
+/// reversed pair mirrors the image).
+///
+/// ```
+/// assert_eq!(proctex::output::parse_region("0,0,2,1"), Ok([0.0, 0.0, 2.0, 1.0]));
+/// assert!(proctex::output::parse_region("0,0,0,1").is_err());
+/// ```
+///
+/// # Errors
+/// A message naming the text and what is expected.
+pub fn parse_region(s: &str) -> Result<[f32; 4], String> {
+    let bad = |why: &str| format!("invalid region '{s}': {why} (expected X0,Y0,X1,Y1, for example 0,0,1,1)");
+    let v: Vec<f32> = s
+        .split(',')
+        .map(|p| p.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| bad("not four numbers"))?;
+    let [x0, y0, x1, y1] = v[..] else {
+        return Err(bad("not four numbers"));
+    };
+    if !v.iter().all(|c| c.is_finite()) {
+        return Err(bad("a coordinate is not finite"));
+    }
+    if x0 == x1 || y0 == y1 {
+        return Err(bad("the region is empty"));
+    }
+    Ok([x0, y0, x1, y1])
+}
+
 /// Renders `output` with `opts` (raw values, no display mapping).
 pub fn render_output(
     output: &CompiledOutput,
@@ -204,6 +237,7 @@ pub fn render_output(
         tile: opts.tile.max(1),
         z: opts.z,
         t: opts.t,
+        window: opts.window,
         ..RenderSpec::new(opts.width, opts.height, output.program.channels())
     };
     with_threads(opts.threads, || render(output, &spec, progress))
@@ -303,6 +337,7 @@ pub fn render_to_png_bands(
         tile: opts.tile.max(1),
         z: opts.z,
         t: opts.t,
+        window: opts.window,
         ..RenderSpec::new(opts.width, opts.height, channels)
     };
     let space = if channels == 1 {

@@ -99,7 +99,10 @@ fn compile_image(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
         "linear" => Some(ColorSpace::Linear),
         _ => None,
     };
-    let table = load_table(&path, LoadOptions { color_space }).map_err(|e| {
+    let file = ctx
+        .file(&path)
+        .map_err(|e| e.node(ctx.name()).key("path"))?;
+    let table = load_table(&file, LoadOptions { color_space }).map_err(|e| {
         GraphError::new(ErrorKind::InvalidValue, e.to_string())
             .node(ctx.name())
             .key("path")

@@ -32,6 +32,9 @@ pub(crate) struct Args {
     /// The time coordinate.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     time: f32,
+    /// The domain window the image covers: X0,Y0,X1,Y1 (x to the right, y up).
+    #[arg(long, default_value = "0,0,1,1", value_parser = proctex::output::parse_region, allow_hyphen_values = true)]
+    region: [f32; 4],
     /// Tile side in pixels (the output does not depend on it).
     #[arg(long, default_value_t = 64, hide = true, value_parser = clap::value_parser!(u32).range(1..=65536))]
     tile: u32,
@@ -53,6 +56,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         } else {
             Depth::Eight
         },
+        window: args.region,
     };
     check_target(&args.out).map_err(|e| e.to_string())?;
     let (graph, name) = input::compile(&args.graph)?;
