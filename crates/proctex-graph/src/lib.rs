@@ -42,6 +42,7 @@ pub mod material;
 mod nodes;
 pub mod program;
 pub mod registry;
+pub mod schema;
 pub mod render;
 pub mod source;
 pub mod validate;

@@ -390,15 +390,24 @@ pub fn write_png(
 /// Writes `r` as a 32-bit float OpenEXR file atomically (channel `Y` for grey, `R G B` for
 /// colour, plus `A` with four channels). Values are written as they are (linear).
 pub fn write_exr(path: &Path, r: RasterRef<'_>) -> Result<(), WriteError> {
-    use exr::prelude::*;
     check(&r)?;
     let mut file = AtomicFile::create(path)?;
-    let (w, c, d) = (r.width, r.channels, r.data);
-    let at = move |p: Vec2<usize>, k: usize| d[(p.1 * w + p.0) * c + k];
-    let size = (r.width, r.height);
     // Encoded straight into the (seekable) buffered temporary file: no copy of the encoded
     // image in memory.
-    let buf = file.writer();
+    encode_exr(file.writer(), r).map_err(|message| WriteError::Encode {
+        path: path.to_path_buf(),
+        message,
+    })?;
+    file.commit()
+}
+
+/// Encodes `r` as a 32-bit float OpenEXR image on `w` (the bytes [`write_exr`] writes).
+pub fn encode_exr<W: Write + std::io::Seek>(w: &mut W, r: RasterRef<'_>) -> Result<(), String> {
+    use exr::prelude::*;
+    check(&r).map_err(|e| e.to_string())?;
+    let (width, c, d) = (r.width, r.channels, r.data);
+    let at = move |p: Vec2<usize>, k: usize| d[(p.1 * width + p.0) * c + k];
+    let size = (r.width, r.height);
     let result = match c {
         1 => Image::from_channels(
             size,
@@ -407,7 +416,7 @@ pub fn write_exr(path: &Path, r: RasterRef<'_>) -> Result<(), WriteError> {
                 .with_pixel_fn(move |p| (at(p, 0),)),
         )
         .write()
-        .to_buffered(&mut *buf),
+        .to_buffered(&mut *w),
         2 => Image::from_channels(
             size,
             SpecificChannels::build()
@@ -416,25 +425,21 @@ pub fn write_exr(path: &Path, r: RasterRef<'_>) -> Result<(), WriteError> {
                 .with_pixel_fn(move |p| (at(p, 0), at(p, 1))),
         )
         .write()
-        .to_buffered(&mut *buf),
+        .to_buffered(&mut *w),
         3 => Image::from_channels(
             size,
             SpecificChannels::rgb(move |p: Vec2<usize>| (at(p, 0), at(p, 1), at(p, 2))),
         )
         .write()
-        .to_buffered(&mut *buf),
+        .to_buffered(&mut *w),
         _ => Image::from_channels(
             size,
             SpecificChannels::rgba(move |p: Vec2<usize>| (at(p, 0), at(p, 1), at(p, 2), at(p, 3))),
         )
         .write()
-        .to_buffered(&mut *buf),
+        .to_buffered(&mut *w),
     };
-    result.map_err(|e| WriteError::Encode {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    file.commit()
+    result.map_err(|e| e.to_string())
 }
 
 /// Options for [`write_image`].

@@ -61,7 +61,7 @@ use std::path::{Path, PathBuf};
 use proctex_graph::render::{to_display, Raster};
 use proctex_graph::{Budget, CompileOptions, CompiledOutput, Document, Graph, Role};
 use proctex_tables::color_space::ColorSpace;
-use proctex_tables::write::{encode_png, write_image, Depth, RasterRef, WriteOptions};
+use proctex_tables::write::{encode_exr, encode_png, write_image, Depth, RasterRef, WriteOptions};
 use proctex_tables::{ktx2, Table, Wrap, WrapMode};
 use proctex_textures::ambient_occlusion::{ambient_occlusion, AoOptions};
 use proctex_textures::normal_map::{height_to_normal_map, NormalMapConvention, NormalMapOptions};
@@ -302,6 +302,83 @@ pub fn bake(
             dir.display()
         )));
     }
+    let mut report = BakeReport::default();
+    let maps = render_maps(graph, opts, progress, &mut report)?;
+    let name = dir
+        .file_name()
+        .and_then(|s| s.to_str())
+        .filter(|s| !s.is_empty())
+        .unwrap_or("proctex");
+    let files = encode_files(name, &maps, opts)?;
+    report.written = write_set(dir, &files)?;
+    Ok(report)
+}
+
+/// The files of the material set of `graph` (see the module doc), in memory: `(file
+/// name, bytes)` in the order [`bake`] writes them. Nothing touches the disk (an EXR height
+/// is encoded in memory too); `name` names the glTF material. The maps skipped are added
+/// to `skipped`.
+///
+/// # Errors
+/// As [`bake`], without the folder errors.
+pub fn bake_in_memory(
+    graph: &Graph,
+    name: &str,
+    opts: &BakeOptions,
+    progress: &(dyn Fn(&str, usize, usize) + Sync),
+    skipped: &mut Vec<(String, String)>,
+) -> Result<Vec<(String, Vec<u8>)>, Error> {
+    let mut report = BakeReport::default();
+    let maps = render_maps(graph, opts, progress, &mut report)?;
+    skipped.extend(report.skipped);
+    encode_files(name, &maps, opts)?
+        .into_iter()
+        .map(|f| {
+            let bytes = match f.content {
+                Content::Bytes(b) => b,
+                Content::Image(r, _) => {
+                    let mut c = std::io::Cursor::new(Vec::new());
+                    let rr = RasterRef {
+                        width: r.width,
+                        height: r.height,
+                        channels: r.channels,
+                        data: &r.data,
+                    };
+                    encode_exr(&mut c, rr).map_err(|message| {
+                        Error::Write(proctex_tables::write::WriteError::Encode {
+                            path: f.name.clone().into(),
+                            message,
+                        })
+                    })?;
+                    c.into_inner()
+                }
+            };
+            Ok((f.name, bytes))
+        })
+        .collect()
+}
+
+/// Checks the options and renders every map of the set.
+fn render_maps(
+    graph: &Graph,
+    opts: &BakeOptions,
+    progress: &(dyn Fn(&str, usize, usize) + Sync),
+    report: &mut BakeReport,
+) -> Result<Vec<Map>, Error> {
+    let n = opts.size;
+    check_size(n, n, 3, Depth::Sixteen)?;
+    if !(opts.strength.is_finite()) {
+        return Err(Error::Size(format!(
+            "strength {} is not a finite number",
+            opts.strength
+        )));
+    }
+    let gltf_wanted = opts.gltf || opts.glb;
+    if gltf_wanted && opts.normal == NormalMapConvention::DirectX {
+        return Err(Error::Size(
+            "glTF requires an OpenGL (+Y) normal map; bake it with the OpenGL convention".into(),
+        ));
+    }
     let ropts = RenderOptions {
         width: n,
         height: n,
@@ -317,7 +394,6 @@ pub fn bake(
     };
 
     let mut maps = Vec::new();
-    let mut report = BakeReport::default();
     let mut skip = |name: &str, why: &str| report.skipped.push((name.into(), why.into()));
     let scalar_map = |name: &str, o: &CompiledOutput, raster: Raster, slots: Vec<Slot>| Map {
         name: name.into(),
@@ -556,13 +632,11 @@ pub fn bake(
         });
     }
 
-    let files = encode_files(dir, &maps, opts)?;
-    report.written = write_set(dir, &files)?;
-    Ok(report)
+    Ok(maps)
 }
 
 /// Encodes every map (PNG in memory, EXR later) and adds the glTF and KTX2 files.
-fn encode_files(dir: &Path, maps: &[Map], opts: &BakeOptions) -> Result<Vec<File>, Error> {
+fn encode_files(name: &str, maps: &[Map], opts: &BakeOptions) -> Result<Vec<File>, Error> {
     let mut files = Vec::new();
     let mut images = Vec::new();
     for m in maps {
@@ -580,7 +654,7 @@ fn encode_files(dir: &Path, maps: &[Map], opts: &BakeOptions) -> Result<Vec<File
             };
             encode_png(&mut bytes, r, m.depth, m.space).map_err(|message| {
                 Error::Write(proctex_tables::write::WriteError::Encode {
-                    path: dir.join(&m.name),
+                    path: m.name.clone().into(),
                     message,
                 })
             })?;
@@ -618,12 +692,7 @@ fn encode_files(dir: &Path, maps: &[Map], opts: &BakeOptions) -> Result<Vec<File
         }
     }
     let material = gltf::Material {
-        name: dir
-            .file_name()
-            .and_then(|s| s.to_str())
-            .filter(|s| !s.is_empty())
-            .unwrap_or("proctex")
-            .to_string(),
+        name: name.to_string(),
         images,
         repeat: opts.tileable,
     };

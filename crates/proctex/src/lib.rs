@@ -13,6 +13,8 @@ pub mod presets;
 pub mod preview;
 pub mod resample;
 pub mod sample;
+#[cfg(feature = "serve")]
+pub mod serve;
 
 pub use proctex_fields as fields;
 pub use proctex_graph as graph;

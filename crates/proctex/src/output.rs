@@ -7,7 +7,8 @@ use proctex_graph::render::{render, render_rows, to_display, to_display_slice, R
 use proctex_graph::{CompiledOutput, GraphError};
 use proctex_tables::color_space::ColorSpace;
 use proctex_tables::write::{
-    write_image, write_png_bands, Depth, Format, RasterRef, WriteError, WriteOptions,
+    encode_exr, encode_png, write_image, write_png_bands, Depth, Format, RasterRef, WriteError,
+    WriteOptions,
 };
 use proctex_textures::render::RenderSpec;
 
@@ -263,17 +264,16 @@ pub fn check_target(path: &Path) -> Result<(), Error> {
     Ok(())
 }
 
-/// Writes a rendered output to `path`: scalars mapped through the output's range and
-/// written linearly (grey), colours written as sRGB (PNG) or linear (EXR). EXR files get
-/// the raw values, not the display mapping.
-pub fn write_output(
-    path: &Path,
+/// The raster and encoding a rendered output is written with in `format`: for PNG,
+/// scalars mapped through the output's range and written linearly (grey), colours as sRGB;
+/// for EXR the raw values (linear).
+fn for_format(
     output: &CompiledOutput,
     raster: Raster,
+    format: Format,
     depth: Depth,
-) -> Result<(), Error> {
-    let exr = Format::from_path(path)? == Format::Exr;
-    let raster = if exr {
+) -> (Raster, WriteOptions) {
+    let raster = if format == Format::Exr {
         raster
     } else {
         to_display(output, raster)
@@ -283,14 +283,105 @@ pub fn write_output(
     } else {
         ColorSpace::Srgb
     };
+    (raster, WriteOptions { depth, space })
+}
+
+/// Writes a rendered output to `path`: scalars mapped through the output's range and
+/// written linearly (grey), colours written as sRGB (PNG) or linear (EXR). EXR files get
+/// the raw values, not the display mapping.
+pub fn write_output(
+    path: &Path,
+    output: &CompiledOutput,
+    raster: Raster,
+    depth: Depth,
+) -> Result<(), Error> {
+    let (raster, opts) = for_format(output, raster, Format::from_path(path)?, depth);
     let r = RasterRef {
         width: raster.width,
         height: raster.height,
         channels: raster.channels,
         data: &raster.data,
     };
-    write_image(path, r, WriteOptions { depth, space })?;
+    write_image(path, r, opts)?;
     Ok(())
+}
+
+/// The bytes of the file [`write_output`] writes for `format`, in memory.
+///
+/// # Errors
+/// [`Error::Write`] when the encoder fails.
+pub fn encode_output(
+    output: &CompiledOutput,
+    raster: Raster,
+    format: Format,
+    depth: Depth,
+) -> Result<Vec<u8>, Error> {
+    let (raster, opts) = for_format(output, raster, format, depth);
+    let r = RasterRef {
+        width: raster.width,
+        height: raster.height,
+        channels: raster.channels,
+        data: &raster.data,
+    };
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    let encoded = match format {
+        Format::Png => encode_png(&mut bytes, r, opts.depth, opts.space),
+        Format::Exr => encode_exr(&mut bytes, r),
+    };
+    encoded.map_err(|message| {
+        Error::Write(WriteError::Encode {
+            path: "<memory>".into(),
+            message,
+        })
+    })?;
+    Ok(bytes.into_inner())
+}
+
+/// Why [`render_output_until`] stopped early.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// The caller no longer wants the result (superseded or disconnected).
+    Cancelled,
+    /// The time allowed ran out.
+    Deadline,
+}
+
+/// [`render_output`] band by band on the current thread pool, asking `stop()` before each
+/// band of [`band_rows`] rows: a render that is no longer wanted stops within one band's
+/// work. The pixels are those of [`render_output`] (same bits).
+///
+/// # Errors
+/// `Ok(Err(stop))` when `stop()` said so; `Err` for a bad size.
+pub fn render_output_until(
+    output: &CompiledOutput,
+    opts: &RenderOptions,
+    stop: &dyn Fn() -> Option<Stop>,
+) -> Result<Result<Raster, Stop>, Error> {
+    let channels = output.program.channels();
+    check_size(opts.width, opts.height, channels, opts.depth)?;
+    let spec = RenderSpec {
+        tile: opts.tile.max(1),
+        z: opts.z,
+        t: opts.t,
+        window: opts.window,
+        ..RenderSpec::new(opts.width, opts.height, channels)
+    };
+    let row = opts.width * channels;
+    // Bands of a few tiles' height keep cancellation prompt and every core busy.
+    let rows = (opts.tile.max(1) * 2).min(opts.height.max(1));
+    let mut data = vec![0.0f32; row * opts.height];
+    for (k, band) in data.chunks_mut(rows * row).enumerate() {
+        if let Some(s) = stop() {
+            return Ok(Err(s));
+        }
+        render_rows(output, &spec, k * rows, band, &|_, _| {});
+    }
+    Ok(Ok(Raster {
+        width: opts.width,
+        height: opts.height,
+        channels,
+        data,
+    }))
 }
 
 fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T, Error> {

@@ -212,6 +212,20 @@ fn card() -> Mesh {
 /// The preview scene for `material` on `object` (see the [module docs](self)).
 #[must_use]
 pub fn graph_preview_scene(material: &GraphMaterial, object: &PreviewObject, unlit: bool) -> Scene {
+    graph_preview_scene_turned(material, object, unlit, 0.0, 0.0)
+}
+
+/// [`graph_preview_scene`] with the object (and its texture with it) turned by `yaw`
+/// degrees about the vertical axis, then `pitch` degrees about the horizontal one: what an
+/// orbiting camera sees, under the same lights.
+#[must_use]
+pub fn graph_preview_scene_turned(
+    material: &GraphMaterial,
+    object: &PreviewObject,
+    unlit: bool,
+    yaw: f64,
+    pitch: f64,
+) -> Scene {
     let placeholder: Arc<dyn SurfaceShader> = Arc::new(Phong::new(Vec3::ONE, 1.0, 0.0, 1.0));
     let kind = match object {
         PreviewObject::Sphere | PreviewObject::Plane => ObjectKind::Sphere,
@@ -230,6 +244,8 @@ pub fn graph_preview_scene(material: &GraphMaterial, object: &PreviewObject, unl
             *scene.objects[0].transform(),
         ),
     };
+    let turn = Transform::rotate_axis(0, pitch).then_after(&Transform::rotate_axis(1, yaw));
+    let placement = turn.then_after(&placement);
     let m: Arc<dyn SurfaceShader> = Arc::new(material.clone().with_placement(placement));
     scene.objects[0] = Object::new(shape, placement, m);
     if unlit {
@@ -273,7 +289,22 @@ pub fn render_preview(
     settings: &PreviewSettings,
     progress: Option<Progress<'_>>,
 ) -> Result<Image, PreviewError> {
-    let scene = graph_preview_scene(material, object, settings.unlit);
+    render_preview_turned(material, object, settings, 0.0, 0.0, progress)
+}
+
+/// [`render_preview`] of [`graph_preview_scene_turned`].
+///
+/// # Errors
+/// As [`render_preview`].
+pub fn render_preview_turned(
+    material: &GraphMaterial,
+    object: &PreviewObject,
+    settings: &PreviewSettings,
+    yaw: f64,
+    pitch: f64,
+    progress: Option<Progress<'_>>,
+) -> Result<Image, PreviewError> {
+    let scene = graph_preview_scene_turned(material, object, settings.unlit, yaw, pitch);
     render(&scene, &render_options(settings)?, progress).map_err(PreviewError::Render)
 }
 

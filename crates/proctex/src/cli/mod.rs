@@ -12,6 +12,8 @@ mod progress;
 mod render;
 mod resample;
 mod sample;
+#[cfg(feature = "serve")]
+mod serve;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -115,6 +117,9 @@ enum Command {
     Analyze(analyze::Args),
     /// Write the noise comparison sheets (labelled PNGs) into a folder.
     Gallery(gallery::Args),
+    /// Serve the playground: a live texture editor in the browser and its HTTP API.
+    #[cfg(feature = "serve")]
+    Serve(serve::Args),
 }
 
 /// Parses a PNG bit depth.
@@ -169,5 +174,7 @@ fn dispatch(command: Command) -> Result<(), String> {
         Command::Simulate(args) => simulate::run(&args),
         Command::Analyze(args) => analyze::run(&args),
         Command::Gallery(args) => gallery::run(&args),
+        #[cfg(feature = "serve")]
+        Command::Serve(args) => serve::run(&args),
     }
 }
