@@ -75,7 +75,9 @@ impl FileAccess {
                          relative to the assets folder)"
                     )));
                 }
-                if p.components().any(|c| matches!(c, Component::ParentDir | Component::Prefix(_))) {
+                if p.components()
+                    .any(|c| matches!(c, Component::ParentDir | Component::Prefix(_)))
+                {
                     return Err(forbid(format!(
                         "cannot read '{path}': '..' is not allowed (give a path inside the \
                          assets folder)"

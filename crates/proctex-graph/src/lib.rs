@@ -42,8 +42,8 @@ pub mod material;
 mod nodes;
 pub mod program;
 pub mod registry;
-pub mod schema;
 pub mod render;
+pub mod schema;
 pub mod source;
 pub mod validate;
 

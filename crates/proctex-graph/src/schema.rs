@@ -49,7 +49,9 @@ fn param_json(p: &ParamSpec) -> Value {
             min,
             max,
             broadcast,
-        } => json!({ "type": "vector", "len": len, "min": min, "max": max, "broadcast": broadcast }),
+        } => {
+            json!({ "type": "vector", "len": len, "min": min, "max": max, "broadcast": broadcast })
+        }
         ParamKind::VectorList => json!({ "type": "vector_list" }),
         ParamKind::Stops => json!({ "type": "stops" }),
         ParamKind::Text => json!({ "type": "text" }),

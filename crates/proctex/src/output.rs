@@ -204,7 +204,9 @@ pub fn check_size(width: usize, height: usize, channels: usize, depth: Depth) ->
 /// # Errors
 /// A message naming the text and what is expected.
 pub fn parse_region(s: &str) -> Result<[f32; 4], String> {
-    let bad = |why: &str| format!("invalid region '{s}': {why} (expected X0,Y0,X1,Y1, for example 0,0,1,1)");
+    let bad = |why: &str| {
+        format!("invalid region '{s}': {why} (expected X0,Y0,X1,Y1, for example 0,0,1,1)")
+    };
     let v: Vec<f32> = s
         .split(',')
         .map(|p| p.trim().parse::<f32>())

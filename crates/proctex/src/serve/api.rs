@@ -17,7 +17,9 @@ use serde_json::{json, Value};
 
 use proctex_graph::document::OutputDef;
 use proctex_graph::error::Span;
-use proctex_graph::{Budget, CompileOptions, CompiledOutput, Document, ErrorKind, Graph, GraphError};
+use proctex_graph::{
+    Budget, CompileOptions, CompiledOutput, Document, ErrorKind, Graph, GraphError,
+};
 use proctex_tables::write::{Depth, Format};
 
 use crate::analyze::{analyze, Grid, Options as AnalyzeOptions};
@@ -239,7 +241,12 @@ fn compile(
     let (outputs, material) = match (node, output) {
         (Some(n), _) => {
             let Some(def) = doc.node(n) else {
-                let names: Vec<&str> = doc.nodes.iter().filter(|d| !d.inline).map(|d| d.name.as_str()).collect();
+                let names: Vec<&str> = doc
+                    .nodes
+                    .iter()
+                    .filter(|d| !d.inline)
+                    .map(|d| d.name.as_str())
+                    .collect();
                 return Err(ApiError::bad(format!(
                     "no node named '{n}' (valid: {})",
                     names.join(", ")
@@ -295,7 +302,9 @@ async fn validate(AxState(s): St, body: Bytes) -> ApiResult<Json<Value>> {
     let state = s.clone();
     let graph = s
         .jobs
-        .run(None, move |_| compile(&state, &body, &doc, None, None, false))
+        .run(None, move |_| {
+            compile(&state, &body, &doc, None, None, false)
+        })
         .await?;
     Ok(Json(json!({
         "ok": true,
@@ -326,7 +335,9 @@ fn finite(q: &HashMap<String, String>, key: &str, default: f32) -> ApiResult<f32
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(ApiError::bad(format!("parameter '{key}' must be a finite number")))
+        Err(ApiError::bad(format!(
+            "parameter '{key}' must be a finite number"
+        )))
     }
 }
 
@@ -344,7 +355,9 @@ fn size(q: &HashMap<String, String>, state: &State, default: usize) -> ApiResult
 }
 
 fn client(q: &HashMap<String, String>) -> Option<String> {
-    q.get("client").filter(|c| !c.is_empty()).map(|c| c.chars().take(64).collect())
+    q.get("client")
+        .filter(|c| !c.is_empty())
+        .map(|c| c.chars().take(64).collect())
 }
 
 fn timed(bytes: Vec<u8>, content_type: &'static str, started: Instant) -> Response {
@@ -377,7 +390,9 @@ async fn render(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResult<Resp
         finite(&q, "y1", 1.0)?,
     ];
     if window[0] == window[2] || window[1] == window[3] {
-        return Err(ApiError::bad("the region is empty (x0 = x1 or y0 = y1)".into()));
+        return Err(ApiError::bad(
+            "the region is empty (x0 = x1 or y0 = y1)".into(),
+        ));
     }
     let t = finite(&q, "t", 0.0)?;
     let z = finite(&q, "z", 0.0)?;
@@ -398,7 +413,14 @@ async fn render(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResult<Resp
     let bytes = s
         .jobs
         .run(client(&q), move |ticket| {
-            let graph = compile(&state, &body, &doc, output.as_deref(), node.as_deref(), false)?;
+            let graph = compile(
+                &state,
+                &body,
+                &doc,
+                output.as_deref(),
+                node.as_deref(),
+                false,
+            )?;
             let out = one_output(&graph)?;
             let opts = RenderOptions {
                 width,
@@ -413,7 +435,8 @@ async fn render(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResult<Resp
             let raster = render_output_until(&out, &opts, &|| ticket.stop())
                 .map_err(|e| ApiError::bad(e.to_string()))?
                 .map_err(ApiError::stopped)?;
-            encode_output(&out, raster, format, depth).map_err(|e| ApiError::internal(e.to_string()))
+            encode_output(&out, raster, format, depth)
+                .map_err(|e| ApiError::internal(e.to_string()))
         })
         .await?;
     let ct = if format == Format::Exr {
@@ -444,7 +467,10 @@ async fn preview(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResult<Res
     let (width, height) = size(&q, &s, 256)?;
     let spp: usize = param(&q, "spp", 1)?;
     if spp == 0 || spp > l.max_spp {
-        return Err(ApiError::bad(format!("spp {spp} (valid: 1 to {})", l.max_spp)));
+        return Err(ApiError::bad(format!(
+            "spp {spp} (valid: 1 to {})",
+            l.max_spp
+        )));
     }
     let object = object(&q)?;
     let yaw = f64::from(finite(&q, "yaw", 0.0)?);
@@ -513,7 +539,14 @@ async fn analyze_route(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResu
     let report = s
         .jobs
         .run(client(&q), move |ticket| {
-            let graph = compile(&state, &body, &doc, output.as_deref(), node.as_deref(), false)?;
+            let graph = compile(
+                &state,
+                &body,
+                &doc,
+                output.as_deref(),
+                node.as_deref(),
+                false,
+            )?;
             let out = one_output(&graph)?;
             let opts = RenderOptions {
                 width: n,
@@ -573,7 +606,10 @@ async fn bake_route(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResult<
     let l = s.config.limits;
     let n: usize = param(&q, "size", 512)?;
     if n == 0 || n > l.max_bake {
-        return Err(ApiError::bad(format!("size {n} (valid: 1 to {})", l.max_bake)));
+        return Err(ApiError::bad(format!(
+            "size {n} (valid: 1 to {})",
+            l.max_bake
+        )));
     }
     let tileable: bool = param(&q, "tileable", false)?;
     let doc = parse_doc(&body)?;
@@ -602,12 +638,14 @@ async fn bake_route(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResult<
             for (name, bytes) in &files {
                 zip.start_file(name.as_str(), options)
                     .map_err(|e| ApiError::internal(e.to_string()))?;
-                zip.write_all(bytes).map_err(|e| ApiError::internal(e.to_string()))?;
+                zip.write_all(bytes)
+                    .map_err(|e| ApiError::internal(e.to_string()))?;
             }
-            let out = zip.finish().map_err(|e| ApiError::internal(e.to_string()))?;
+            let out = zip
+                .finish()
+                .map_err(|e| ApiError::internal(e.to_string()))?;
             Ok(out.into_inner())
         })
         .await?;
     Ok(timed(bytes, "application/zip", started))
 }
-

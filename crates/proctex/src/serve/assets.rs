@@ -23,7 +23,8 @@ const FILES: &[(&str, &str, &[u8])] = &[
 const INDEX: &[u8] = include_bytes!("../../web/dist/index.html");
 
 /// A strict policy: only this origin's scripts, styles and images; no framing.
-const CSP: &str = "default-src 'self'; img-src 'self' blob: data:; style-src 'self' 'unsafe-inline'; \
+const CSP: &str =
+    "default-src 'self'; img-src 'self' blob: data:; style-src 'self' 'unsafe-inline'; \
                    script-src 'self'; connect-src 'self'; frame-ancestors 'none'";
 
 /// `GET /`.

@@ -67,12 +67,15 @@ impl Ticket {
     }
 }
 
+/// The running job of each client key: (job id, its cancel flag).
+type Clients = Arc<Mutex<HashMap<String, (u64, Arc<AtomicBool>)>>>;
+
 /// Sets the flag when dropped (the request's future was dropped: the client is gone) and
 /// forgets the client key's entry if it is still this job's.
 struct CancelOnDrop {
     cancel: Arc<AtomicBool>,
     key: Option<(String, u64)>,
-    clients: Arc<Mutex<HashMap<String, (u64, Arc<AtomicBool>)>>>,
+    clients: Clients,
 }
 
 impl Drop for CancelOnDrop {
@@ -92,7 +95,7 @@ impl Drop for CancelOnDrop {
 #[derive(Debug)]
 pub(super) struct Jobs {
     permits: Arc<Semaphore>,
-    clients: Arc<Mutex<HashMap<String, (u64, Arc<AtomicBool>)>>>,
+    clients: Clients,
     next: AtomicU64,
     /// The counters.
     pub(super) stats: Arc<Stats>,
@@ -162,8 +165,12 @@ impl Jobs {
             stats.running.fetch_sub(1, Ordering::SeqCst);
             match &result {
                 Ok(_) => stats.finished.fetch_add(1, Ordering::SeqCst),
-                Err(e) if e.is_stop(Stop::Deadline) => stats.timed_out.fetch_add(1, Ordering::SeqCst),
-                Err(e) if e.is_stop(Stop::Cancelled) => stats.cancelled.fetch_add(1, Ordering::SeqCst),
+                Err(e) if e.is_stop(Stop::Deadline) => {
+                    stats.timed_out.fetch_add(1, Ordering::SeqCst)
+                }
+                Err(e) if e.is_stop(Stop::Cancelled) => {
+                    stats.cancelled.fetch_add(1, Ordering::SeqCst)
+                }
                 Err(_) => stats.finished.fetch_add(1, Ordering::SeqCst),
             };
             result

@@ -107,7 +107,11 @@ pub async fn serve(listener: tokio::net::TcpListener, config: Config) -> std::io
 ///
 /// # Errors
 /// The I/O error of binding or serving.
-pub fn run(addr: SocketAddr, config: Config, ready: impl FnOnce(SocketAddr)) -> std::io::Result<()> {
+pub fn run(
+    addr: SocketAddr,
+    config: Config,
+    ready: impl FnOnce(SocketAddr),
+) -> std::io::Result<()> {
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()?;
