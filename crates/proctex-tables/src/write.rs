@@ -248,6 +248,10 @@ pub fn quantize(v: f32, space: ColorSpace, is_alpha: bool, max: u32) -> u32 {
     (e * max as f32 + 0.5) as u32
 }
 
+/// The PNG compression level of every file written: fdeflate's fast mode, which encodes a
+/// 512² RGB render several times faster than the balanced level for files a little larger.
+pub const PNG_COMPRESSION: png::Compression = png::Compression::Fast;
+
 /// A PNG encoder with the header fields of a `width × height × channels` image.
 fn png_encoder<W: Write>(
     w: W,
@@ -268,6 +272,7 @@ fn png_encoder<W: Write>(
         Depth::Eight => png::BitDepth::Eight,
         Depth::Sixteen => png::BitDepth::Sixteen,
     });
+    enc.set_compression(PNG_COMPRESSION);
     if space == ColorSpace::Srgb {
         enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
     } else {
@@ -285,19 +290,29 @@ fn quantize_into(
     space: ColorSpace,
     bytes: &mut Vec<u8>,
 ) {
+    use rayon::prelude::*;
     let alpha = |i: usize| channels.is_multiple_of(2) && i % channels == channels - 1;
-    match depth {
-        Depth::Eight => bytes.extend(
-            data.iter()
-                .enumerate()
-                .map(|(i, &v)| quantize(v, space, alpha(i), 255) as u8),
-        ),
-        Depth::Sixteen => bytes.extend(
-            data.iter()
-                .enumerate()
-                .flat_map(|(i, &v)| (quantize(v, space, alpha(i), 65535) as u16).to_be_bytes()),
-        ),
-    }
+    // Whole pixels per chunk, so `alpha` sees each value's channel; chunks are quantised in
+    // parallel (each value on its own: the bytes do not depend on the split).
+    let chunk = channels * 4096;
+    let width = if depth == Depth::Sixteen { 2 } else { 1 };
+    let start = bytes.len();
+    bytes.resize(start + data.len() * width, 0);
+    bytes[start..]
+        .par_chunks_mut(chunk * width)
+        .zip(data.par_chunks(chunk))
+        .for_each(|(out, vals)| match depth {
+            Depth::Eight => {
+                for (i, (o, &v)) in out.iter_mut().zip(vals).enumerate() {
+                    *o = quantize(v, space, alpha(i), 255) as u8;
+                }
+            }
+            Depth::Sixteen => {
+                for (i, (o, &v)) in out.chunks_exact_mut(2).zip(vals).enumerate() {
+                    o.copy_from_slice(&(quantize(v, space, alpha(i), 65535) as u16).to_be_bytes());
+                }
+            }
+        });
 }
 
 /// Writes a `width × height × channels` PNG file atomically, band of rows by band of rows,

@@ -193,6 +193,19 @@ try {
     await page.screenshot({ path: path.join(shots, 'analysis.png') });
   });
 
+  // A small picture of the whole page for the README (deviceScaleFactor 0.6).
+  const small = await browser.newContext({ viewport: { width: 1440, height: 900 }, deviceScaleFactor: 0.6 });
+  const readme = await small.newPage();
+  await readme.goto(base);
+  await viewPixels(readme);
+  await readme.evaluate(() => {
+    const ed = window.proctexEditor;
+    ed.dispatch({ selection: { anchor: ed.state.doc.toString().indexOf('octaves = 6') } });
+  });
+  await readme.locator('.param[data-key="gain"]').waitFor();
+  await readme.screenshot({ path: path.join(shots, 'readme.png') });
+  await small.close();
+
   if (errors.length) fail('errors in the page: ' + errors.join('; '));
   console.log(`${passed} checks passed`);
 } finally {
