@@ -461,7 +461,13 @@ async function start() {
     let last = performance.now();
     const tick = (now) => {
       if (!app.playing) return;
-      const dt = (now - last) / 1000;
+      // The next frame is asked for once the current one is on screen: a frame that is
+      // never finished would otherwise be aborted by the next, and nothing would show.
+      if (!view.isComplete()) {
+        requestAnimationFrame(tick);
+        return;
+      }
+      const dt = Math.min((now - last) / 1000, 0.25);
       last = now;
       app.t = (app.t + dt) % Number($('time').max);
       $('time').value = app.t;

@@ -49,6 +49,11 @@ export class TileView {
     this.update();
   }
 
+  /** Whether every visible tile of the current source is on screen at full resolution. */
+  isComplete() {
+    return !this.source || this.canvas.dataset.complete === this.source.version;
+  }
+
   level() {
     // Tiles of domain size T = 2^k, about a quarter of the view wide.
     return Math.round(Math.log2(this.s / 4));
