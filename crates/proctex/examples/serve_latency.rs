@@ -31,7 +31,11 @@ fn post(agent: &ureq::Agent, url: &str, body: &str) -> usize {
 fn summary(name: &str, mut ms: Vec<f64>) {
     ms.sort_by(f64::total_cmp);
     let q = |p: f64| ms[((ms.len() - 1) as f64 * p).round() as usize];
-    println!("{name:<52} median {:>7.1} ms   p90 {:>7.1} ms", q(0.5), q(0.9));
+    println!(
+        "{name:<52} median {:>7.1} ms   p90 {:>7.1} ms",
+        q(0.5),
+        q(0.9)
+    );
 }
 
 fn main() {
@@ -41,8 +45,10 @@ fn main() {
             assets: None,
             limits: Limits::default(),
         };
-        proctex::serve::run("127.0.0.1:0".parse().unwrap(), config, |a| tx.send(a).unwrap())
-            .unwrap();
+        proctex::serve::run("127.0.0.1:0".parse().unwrap(), config, |a| {
+            tx.send(a).unwrap()
+        })
+        .unwrap();
     });
     let base = format!("http://{}", rx.recv().unwrap());
     let marble = proctex::presets::find("marble").unwrap().text;

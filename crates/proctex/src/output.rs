@@ -339,6 +339,64 @@ pub fn encode_output(
     Ok(bytes.into_inner())
 }
 
+/// Renders the pixel rectangle `[c0, c1) × [r0, r1)` (columns, rows; row 0 at the top) of
+/// the `opts.width × opts.height` image [`render_output`] would make, each pixel with the
+/// same bits: a chunk of a texture too large for one image (Dask chunks, Zarr shards).
+///
+/// # Errors
+/// [`Error::Size`] for an empty or out-of-image rectangle or one over the size limit.
+pub fn render_rect(
+    output: &CompiledOutput,
+    opts: &RenderOptions,
+    rect: [usize; 4],
+) -> Result<Raster, Error> {
+    use rayon::prelude::*;
+    let [c0, r0, c1, r1] = rect;
+    if c0 >= c1 || r0 >= r1 || c1 > opts.width || r1 > opts.height {
+        return Err(Error::Size(format!(
+            "pixel rectangle columns {c0}..{c1}, rows {r0}..{r1} is empty or outside the {}x{} image",
+            opts.width, opts.height
+        )));
+    }
+    let channels = output.program.channels();
+    let (w, h) = (c1 - c0, r1 - r0);
+    check_size(w, h, channels, opts.depth)?;
+    let spec = RenderSpec {
+        z: opts.z,
+        t: opts.t,
+        window: opts.window,
+        ..RenderSpec::new(opts.width, opts.height, channels)
+    };
+    let mut data = vec![0.0f32; w * h * channels];
+    let work = || {
+        data.par_chunks_mut(w * channels).enumerate().for_each_init(
+            || {
+                (
+                    output.program.scratch(),
+                    [vec![0.0f32; w], vec![0.0; w], vec![0.0; w], vec![0.0; w]],
+                )
+            },
+            |(scratch, pts), (k, row)| {
+                for (n, i) in (c0..c1).enumerate() {
+                    let q = spec.pixel_point(i, r0 + k);
+                    for a in 0..4 {
+                        pts[a][n] = q[a];
+                    }
+                }
+                let p = proctex_fields::Points::new(&pts[0], &pts[1], &pts[2], &pts[3]);
+                output.program.eval_block(p, scratch, row);
+            },
+        );
+    };
+    with_threads(opts.threads, work)?;
+    Ok(Raster {
+        width: w,
+        height: h,
+        channels,
+        data,
+    })
+}
+
 /// Why [`render_output_until`] stopped early.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stop {
