@@ -205,3 +205,27 @@ def test_dask_on_a_local_cluster_equals_one_render_and_round_trips_zarr(tmp_path
                             chunks=(128, 96), output="height", region=(-1, -1, 1, 1)).compute()
     want = proctex.Graph.preset("pebbles").render(200, 300, output="height", region=(-1, -1, 1, 1))
     assert np.array_equal(bits(h), bits(want))
+
+
+def test_four_cli_shards_fill_one_store_and_verify_reports_a_missing_chunk(tmp_path):
+    import zarr
+
+    store = tmp_path / "big.zarr"
+    args = ["render", "marble", "-o", str(store), "--size", "1000x600", "--chunk", "256", "--quiet"]
+    procs = [subprocess.Popen([cli(), *args, "--shard", f"{i}/4"]) for i in range(4)]
+    assert [p.wait() for p in procs] == [0, 0, 0, 0]
+    ok = subprocess.run([cli(), "zarr-verify", str(store)], capture_output=True, text=True)
+    assert ok.returncode == 0, ok.stderr
+    assert "12 chunks, 0 missing" in ok.stdout
+    z = zarr.open(str(store), mode="r")
+    assert z.metadata.zarr_format == 3 and z.shape == (600, 1000, 3)
+    whole = proctex.Graph.preset("marble").render(1000, 600)
+    assert np.array_equal(bits(z[:]), bits(whole))
+    # Remove one chunk: verify names it and fails.
+    chunk = store / "c" / "1" / "2" / "0"
+    assert chunk.is_file()
+    chunk.unlink()
+    bad = subprocess.run([cli(), "zarr-verify", str(store)], capture_output=True, text=True)
+    assert bad.returncode == 1
+    assert "missing chunk 1,2" in bad.stdout
+    assert "1 of 12 chunks are missing" in bad.stderr

@@ -15,6 +15,8 @@ pub mod resample;
 pub mod sample;
 #[cfg(feature = "serve")]
 pub mod serve;
+#[cfg(feature = "zarr")]
+pub mod zarr;
 
 pub use proctex_fields as fields;
 pub use proctex_graph as graph;

@@ -36,6 +36,14 @@ pub(crate) fn load(arg: &str, seed: Option<u64>) -> Result<Document, String> {
 
 /// Loads, compiles and picks the output of a graph argument.
 pub(crate) fn compile(args: &GraphArgs) -> Result<(proctex::Graph, String), String> {
+    let (graph, name, _) = compile_with_doc(args)?;
+    Ok((graph, name))
+}
+
+/// [`compile`], also returning the document.
+pub(crate) fn compile_with_doc(
+    args: &GraphArgs,
+) -> Result<(proctex::Graph, String, Document), String> {
     let doc = load(&args.graph, args.seed)?;
     let options = proctex::graph::CompileOptions {
         tileable: args.tileable,
@@ -48,7 +56,7 @@ pub(crate) fn compile(args: &GraphArgs) -> Result<(proctex::Graph, String), Stri
         .map_err(|e| e.to_string())?
         .name
         .clone();
-    Ok((graph, name))
+    Ok((graph, name, doc))
 }
 
 /// Compiles `doc` with this run's work limits.

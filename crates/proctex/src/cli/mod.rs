@@ -117,9 +117,44 @@ enum Command {
     Analyze(analyze::Args),
     /// Write the noise comparison sheets (labelled PNGs) into a folder.
     Gallery(gallery::Args),
+    /// Report the chunks missing from a Zarr store that `render -o X.zarr --shard I/N` fills.
+    #[cfg(feature = "zarr")]
+    ZarrVerify {
+        /// The .zarr store.
+        store: std::path::PathBuf,
+    },
     /// Serve the playground: a live texture editor in the browser and its HTTP API.
     #[cfg(feature = "serve")]
     Serve(serve::Args),
+}
+
+#[cfg(feature = "zarr")]
+fn zarr_verify(store: &std::path::Path) -> Result<(), String> {
+    let v = proctex::zarr::verify(store).map_err(|e| e.to_string())?;
+    let shape: Vec<String> = v.shape.iter().map(u64::to_string).collect();
+    println!(
+        "{}: array {}, {} chunks, {} missing",
+        store.display(),
+        shape.join(" x "),
+        v.chunks,
+        v.missing.len()
+    );
+    for [r, c] in v.missing.iter().take(20) {
+        println!("missing chunk {r},{c}");
+    }
+    if v.missing.len() > 20 {
+        println!("… and {} more", v.missing.len() - 20);
+    }
+    if v.missing.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} of {} chunks are missing from '{}'",
+            v.missing.len(),
+            v.chunks,
+            store.display()
+        ))
+    }
 }
 
 /// Parses a PNG bit depth.
@@ -176,5 +211,7 @@ fn dispatch(command: Command) -> Result<(), String> {
         Command::Gallery(args) => gallery::run(&args),
         #[cfg(feature = "serve")]
         Command::Serve(args) => serve::run(&args),
+        #[cfg(feature = "zarr")]
+        Command::ZarrVerify { store } => zarr_verify(&store),
     }
 }

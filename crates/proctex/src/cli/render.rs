@@ -35,6 +35,12 @@ pub(crate) struct Args {
     /// The domain window the image covers: X0,Y0,X1,Y1 (x to the right, y up).
     #[arg(long, default_value = "0,0,1,1", value_parser = proctex::output::parse_region, allow_hyphen_values = true)]
     region: [f32; 4],
+    /// For a .zarr store: the chunk side in pixels.
+    #[arg(long, default_value_t = 4096, value_parser = clap::value_parser!(u64).range(1..=65536))]
+    chunk: u64,
+    /// For a .zarr store: render only shard I of N (chunks k with k mod N = I), e.g. 3/8.
+    #[arg(long, default_value = "0/1", value_parser = parse_shard)]
+    shard: (u64, u64),
     /// Tile side in pixels (the output does not depend on it).
     #[arg(long, default_value_t = 64, hide = true, value_parser = clap::value_parser!(u32).range(1..=65536))]
     tile: u32,
@@ -43,7 +49,61 @@ pub(crate) struct Args {
     quiet: bool,
 }
 
+/// Parses `I/N` with `I < N`.
+fn parse_shard(s: &str) -> Result<(u64, u64), String> {
+    let bad = || format!("invalid shard '{s}': expected I/N with 0 <= I < N, for example 3/8");
+    let (i, n) = s.split_once('/').ok_or_else(bad)?;
+    let (i, n): (u64, u64) = (
+        i.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if n == 0 || i >= n {
+        return Err(bad());
+    }
+    Ok((i, n))
+}
+
+#[cfg(feature = "zarr")]
+fn run_zarr(args: &Args) -> Result<(), String> {
+    use proctex::zarr::{render_shard, ZarrJob};
+    let (graph, name, doc) = input::compile_with_doc(&args.graph)?;
+    let output = graph.output(Some(&name)).map_err(|e| e.to_string())?;
+    let document = doc.to_toml();
+    let job = ZarrJob {
+        width: args.size.0 as u64,
+        height: args.size.1 as u64,
+        chunk: args.chunk,
+        shard: args.shard,
+        window: args.region,
+        t: args.time,
+        z: args.z,
+        threads: args.threads.map(|t| t as usize),
+    };
+    let bar = progress::bar(args.quiet, "chunks");
+    let n = render_shard(output, &job, &document, &args.out, &|done, total| {
+        bar.set_length(total);
+        bar.set_position(done);
+    })
+    .map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    if !args.quiet {
+        println!(
+            "wrote {n} chunks of shard {}/{} into {}",
+            job.shard.0,
+            job.shard.1,
+            args.out.display()
+        );
+    }
+    Ok(())
+}
+
 pub(crate) fn run(args: &Args) -> Result<(), String> {
+    if args.out.extension().is_some_and(|e| e == "zarr") {
+        #[cfg(feature = "zarr")]
+        return run_zarr(args);
+        #[cfg(not(feature = "zarr"))]
+        return Err("this build has no Zarr support (feature zarr)".into());
+    }
     let opts = RenderOptions {
         width: args.size.0,
         height: args.size.1,
