@@ -83,7 +83,7 @@ def peers(n, freq):
             X, Y = np.meshgrid(xs, xs)
             coords = np.stack([X.ravel(), Y.ravel()] + ([np.full(X.size, 0.5, np.float32)] if dims == 3 else []))
             coords = coords.astype(np.float32)
-            return lambda threads: g.gen_from_coords(coords, num_threads=threads or 0)
+            return lambda threads: g.gen_from_coords(coords)  # single-threaded
 
         out["pyfastnoiselite"] = {
             "perlin2d": fn(fnl.NoiseType.NoiseType_Perlin),
