@@ -282,20 +282,7 @@ pub fn bake(
     opts: &BakeOptions,
     progress: &(dyn Fn(&str, usize, usize) + Sync),
 ) -> Result<BakeReport, Error> {
-    let n = opts.size;
-    check_size(n, n, 3, Depth::Sixteen)?;
-    if !(opts.strength.is_finite()) {
-        return Err(Error::Size(format!(
-            "strength {} is not a finite number",
-            opts.strength
-        )));
-    }
-    let gltf_wanted = opts.gltf || opts.glb;
-    if gltf_wanted && opts.normal == NormalMapConvention::DirectX {
-        return Err(Error::Size(
-            "glTF requires an OpenGL (+Y) normal map; bake it with the OpenGL convention".into(),
-        ));
-    }
+    check_options(opts)?;
     if dir.exists() && !dir.is_dir() {
         return Err(Error::Size(format!(
             "'{}' exists and is not a folder",
@@ -328,6 +315,7 @@ pub fn bake_in_memory(
     progress: &(dyn Fn(&str, usize, usize) + Sync),
     skipped: &mut Vec<(String, String)>,
 ) -> Result<Vec<(String, Vec<u8>)>, Error> {
+    check_options(opts)?;
     let mut report = BakeReport::default();
     let maps = render_maps(graph, opts, progress, &mut report)?;
     skipped.extend(report.skipped);
@@ -358,13 +346,8 @@ pub fn bake_in_memory(
         .collect()
 }
 
-/// Checks the options and renders every map of the set.
-fn render_maps(
-    graph: &Graph,
-    opts: &BakeOptions,
-    progress: &(dyn Fn(&str, usize, usize) + Sync),
-    report: &mut BakeReport,
-) -> Result<Vec<Map>, Error> {
+/// Refuses a bad size or strength, and a DirectX normal map with glTF.
+fn check_options(opts: &BakeOptions) -> Result<(), Error> {
     let n = opts.size;
     check_size(n, n, 3, Depth::Sixteen)?;
     if !(opts.strength.is_finite()) {
@@ -373,12 +356,23 @@ fn render_maps(
             opts.strength
         )));
     }
-    let gltf_wanted = opts.gltf || opts.glb;
-    if gltf_wanted && opts.normal == NormalMapConvention::DirectX {
+    if (opts.gltf || opts.glb) && opts.normal == NormalMapConvention::DirectX {
         return Err(Error::Size(
             "glTF requires an OpenGL (+Y) normal map; bake it with the OpenGL convention".into(),
         ));
     }
+    Ok(())
+}
+
+/// Renders every map of the set (the options already checked).
+fn render_maps(
+    graph: &Graph,
+    opts: &BakeOptions,
+    progress: &(dyn Fn(&str, usize, usize) + Sync),
+    report: &mut BakeReport,
+) -> Result<Vec<Map>, Error> {
+    let n = opts.size;
+    let gltf_wanted = opts.gltf || opts.glb;
     let ropts = RenderOptions {
         width: n,
         height: n,

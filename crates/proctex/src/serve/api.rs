@@ -372,6 +372,44 @@ fn timed(bytes: Vec<u8>, content_type: &'static str, started: Instant) -> Respon
     r
 }
 
+/// Which output a request shows: `output=NAME` or `node=NAME` (a node's own output).
+struct Shown {
+    output: Option<String>,
+    node: Option<String>,
+}
+
+fn shown(q: &HashMap<String, String>) -> Shown {
+    Shown {
+        output: q.get("output").cloned(),
+        node: q.get("node").filter(|n| !n.is_empty()).cloned(),
+    }
+}
+
+/// Compiles the shown output of `doc` and renders it with `opts`, stopping when the
+/// ticket says so.
+fn rendered(
+    state: &State,
+    body: &Bytes,
+    doc: &Document,
+    shown: &Shown,
+    opts: &RenderOptions,
+    ticket: &super::jobs::Ticket,
+) -> ApiResult<(CompiledOutput, proctex_graph::render::Raster)> {
+    let graph = compile(
+        state,
+        body,
+        doc,
+        shown.output.as_deref(),
+        shown.node.as_deref(),
+        false,
+    )?;
+    let out = one_output(&graph)?;
+    let raster = render_output_until(&out, opts, &|| ticket.stop())
+        .map_err(|e| ApiError::bad(e.to_string()))?
+        .map_err(ApiError::stopped)?;
+    Ok((out, raster))
+}
+
 fn one_output(graph: &Graph) -> ApiResult<CompiledOutput> {
     graph
         .outputs()
@@ -407,21 +445,11 @@ async fn render(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResult<Resp
         Some(d) => return Err(ApiError::bad(format!("depth '{d}' (valid: 8, 16)"))),
     };
     let doc = parse_doc(&body)?;
-    let output = q.get("output").cloned();
-    let node = q.get("node").filter(|n| !n.is_empty()).cloned();
+    let shown = shown(&q);
     let state = s.clone();
     let bytes = s
         .jobs
         .run(client(&q), move |ticket| {
-            let graph = compile(
-                &state,
-                &body,
-                &doc,
-                output.as_deref(),
-                node.as_deref(),
-                false,
-            )?;
-            let out = one_output(&graph)?;
             let opts = RenderOptions {
                 width,
                 height,
@@ -432,9 +460,7 @@ async fn render(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResult<Resp
                 threads: None,
                 ..RenderOptions::default()
             };
-            let raster = render_output_until(&out, &opts, &|| ticket.stop())
-                .map_err(|e| ApiError::bad(e.to_string()))?
-                .map_err(ApiError::stopped)?;
+            let (out, raster) = rendered(&state, &body, &doc, &shown, &opts, ticket)?;
             encode_output(&out, raster, format, depth)
                 .map_err(|e| ApiError::internal(e.to_string()))
         })
@@ -533,29 +559,17 @@ async fn analyze_route(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResu
         return Err(ApiError::bad(format!("bins {bins} (valid: 2 to 1024)")));
     }
     let doc = parse_doc(&body)?;
-    let output = q.get("output").cloned();
-    let node = q.get("node").filter(|n| !n.is_empty()).cloned();
+    let shown = shown(&q);
     let state = s.clone();
     let report = s
         .jobs
         .run(client(&q), move |ticket| {
-            let graph = compile(
-                &state,
-                &body,
-                &doc,
-                output.as_deref(),
-                node.as_deref(),
-                false,
-            )?;
-            let out = one_output(&graph)?;
             let opts = RenderOptions {
                 width: n,
                 height: n,
                 ..RenderOptions::default()
             };
-            let raster = render_output_until(&out, &opts, &|| ticket.stop())
-                .map_err(|e| ApiError::bad(e.to_string()))?
-                .map_err(ApiError::stopped)?;
+            let (_, raster) = rendered(&state, &body, &doc, &shown, &opts, ticket)?;
             let (data, what) = crate::analyze::luminance(&raster.data, raster.channels);
             let grid = Grid {
                 width: n,
