@@ -97,20 +97,7 @@ class Graph:
         Returns float32 of shape (height, width) for scalars or (height, width, 3) for
         colours: raw linear values, row 0 at the top (y = y1), like every image array.
         """
-        _check_count(width, "width")
-        _check_count(height, "height")
-        flat, c = self._g._render(
-            int(width),
-            int(height),
-            output,
-            tuple(float(v) for v in region),
-            float(t),
-            float(z),
-            None if seed is None else int(seed),
-            bool(tileable),
-            _threads(threads),
-        )
-        return flat.reshape((height, width) if c == 1 else (height, width, c))
+        return self._render(width, height, None, output, region, t, z, seed, tileable, threads)
 
     def render_chunk(
         self,
@@ -129,9 +116,15 @@ class Graph:
     ) -> np.ndarray:
         """The rows ``rows[0]:rows[1]`` and columns ``cols[0]:cols[1]`` of
         ``render(width, height, ...)``, with the same bits, without rendering the rest."""
+        (r0, r1), (c0, c1) = rows, cols
+        rect = (int(c0), int(r0), int(c1), int(r1))
+        return self._render(width, height, rect, output, region, t, z, seed, tileable, threads)
+
+    def _render(self, width, height, rect, output, region, t, z, seed, tileable, threads):
+        """The checked call into the core: the whole image, or the pixel rectangle `rect`
+        = (c0, r0, c1, r1) of it, shaped (h, w) or (h, w, channels)."""
         _check_count(width, "width")
         _check_count(height, "height")
-        (r0, r1), (c0, c1) = rows, cols
         flat, c = self._g._render(
             int(width),
             int(height),
@@ -142,9 +135,9 @@ class Graph:
             None if seed is None else int(seed),
             bool(tileable),
             _threads(threads),
-            (int(c0), int(r0), int(c1), int(r1)),
+            rect,
         )
-        h, w = r1 - r0, c1 - c0
+        h, w = (height, width) if rect is None else (rect[3] - rect[1], rect[2] - rect[0])
         return flat.reshape((h, w) if c == 1 else (h, w, c))
 
     def sample(self, points, *, output: Optional[str] = None, threads: Optional[int] = None) -> np.ndarray:
