@@ -395,14 +395,14 @@ fn rendered(
     opts: &RenderOptions,
     ticket: &super::jobs::Ticket,
 ) -> ApiResult<(CompiledOutput, proctex_graph::render::Raster)> {
-    let graph = compile(
-        state,
-        body,
-        doc,
-        shown.output.as_deref(),
-        shown.node.as_deref(),
-        false,
-    )?;
+    // Only the output shown is compiled (the first by default), not every output.
+    let first = doc.outputs.first().map(|o| o.name.as_str());
+    let output = match (&shown.output, &shown.node) {
+        (Some(o), _) => Some(o.as_str()),
+        (None, None) => first,
+        (None, Some(_)) => None,
+    };
+    let graph = compile(state, body, doc, output, shown.node.as_deref(), false)?;
     let out = one_output(&graph)?;
     let raster = render_output_until(&out, opts, &|| ticket.stop())
         .map_err(|e| ApiError::bad(e.to_string()))?
