@@ -5,7 +5,7 @@
 //! - Plane with unit normal `n` through the point `o`: `D(p) = n·(p − o)` (signed).
 //! - Line through `o` with unit direction `a`: `D(p) = |(p − o) − ((p − o)·a) a|`.
 //!
-//! Source: the seed's marble and wood (SPEC §7; Perlin 1985, Peachey in Ebert et al. ch. 2).
+//! Source: marble and wood in Perlin 1985 and Peachey in Ebert et al., *Texturing and Modeling*, ch. 2.
 
 use crate::field::Kernel;
 use crate::lane::Real;

@@ -65,7 +65,7 @@ impl Fade {
 ///
 /// Sources: E. Catmull and R. Rom, "A class of local interpolating splines", 1974; the
 /// uniform cubic B-spline as in R. Keys, "Cubic convolution interpolation for digital
-/// image processing", IEEE TASSP 1981 (family), and SPEC §4. Both are partitions of unity.
+/// image processing", IEEE TASSP 1981 (family). Both are partitions of unity.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Spline4 {
     /// Catmull-Rom: interpolating, C1, overshoots (Σ|w| ≤ 1.25).

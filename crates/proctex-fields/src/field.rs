@@ -152,14 +152,58 @@ pub trait Kernel: Send + Sync {
         });
     }
 
-    /// Value at one point, on the one-lane scalar path ([`Kernel::eval_lanes`] at `f32`):
-    /// the same bits as the batch path. Overridden like [`Kernel::eval_block_at`] so that it
-    /// is compiled once, here.
+    /// Value at one point: a block of one point ([`point_through_block`]), the same bits as
+    /// any other block. Overridden like [`Kernel::eval_block_at`] so that it is compiled
+    /// once, here.
     fn eval_point(&self, p: [f32; 4]) -> f32
     where
         Self: Sized,
     {
-        self.eval_lanes(p)
+        point_through_block(self, p)
+    }
+
+    /// The block loop at the baseline level ([`run_lanes_at`] calls it).
+    ///
+    /// The three level loops are trait methods, not free functions, for the compiler's sake:
+    /// an instance of a trait method is placed in the codegen unit of its `Self` type's
+    /// module, so each kernel family's loops are optimised in a unit of their own — in
+    /// parallel — instead of all in the one unit of this module.
+    #[doc(hidden)]
+    fn run_portable(&self, p: Points<'_>, out: &mut [f32])
+    where
+        Self: Sized,
+    {
+        run_lanes::<F32x8, Self>(self, p, out);
+    }
+
+    /// The block loop at the AVX2 level.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA.
+    #[doc(hidden)]
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn run_avx2(&self, p: Points<'_>, out: &mut [f32])
+    where
+        Self: Sized,
+    {
+        run_lanes::<F32x8, Self>(self, p, out);
+    }
+
+    /// The block loop at the AVX-512 level, on the crate-private 16-lane type whose table
+    /// reads are register permutes; creating its values here, and only here, is what makes
+    /// those sound (see `lane::Avx512F32`).
+    ///
+    /// # Safety
+    /// The CPU must support AVX-512 F, VL, BW and DQ, AVX2 and FMA.
+    #[doc(hidden)]
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512bw,avx512dq")]
+    unsafe fn run_avx512(&self, p: Points<'_>, out: &mut [f32])
+    where
+        Self: Sized,
+    {
+        run_lanes::<crate::lane::Avx512F32, Self>(self, p, out);
     }
 }
 
@@ -186,49 +230,34 @@ pub fn run_lanes_at<K: Kernel>(level: Level, k: &K, p: Points<'_>, out: &mut [f3
         if level >= Level::Avx512 && best >= Level::Avx512 {
             // SAFETY: the CPU supports every feature `run_avx512` enables (AVX-512 F, VL,
             // BW, DQ, AVX2, FMA): `detected()` returned `Avx512` only after checking each.
-            unsafe { run_avx512(k, p, out) };
+            unsafe { k.run_avx512(p, out) };
             return;
         }
         if level >= Level::Avx2 && best >= Level::Avx2 {
             // SAFETY: the CPU supports AVX2 and FMA (checked by `detected()`).
-            unsafe { run_avx2(k, p, out) };
+            unsafe { k.run_avx2(p, out) };
             return;
         }
     }
     let _ = level;
-    run_lanes::<F32x8, K>(k, p, out);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn run_avx2<K: Kernel>(k: &K, p: Points<'_>, out: &mut [f32]) {
-    run_lanes::<F32x8, K>(k, p, out);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512bw,avx512dq")]
-unsafe fn run_avx512<K: Kernel>(k: &K, p: Points<'_>, out: &mut [f32]) {
-    // The crate-private 16-lane type whose table reads are register permutes; creating its
-    // values here, and only here, is what makes those sound (see `lane::Avx512F32`).
-    run_lanes::<crate::lane::Avx512F32, K>(k, p, out);
+    k.run_portable(p, out);
 }
 
 /// Runs `k` over the block with lane type `L`; the tail is padded by repeating its last point.
+///
+/// The kernel is inlined here once: the tail goes through the same loop body as the whole
+/// vectors (its lanes loaded from a padded copy), so every specialisation is compiled once
+/// per level rather than twice.
 #[inline(always)]
 fn run_lanes<L: Real, K: Kernel>(k: &K, p: Points<'_>, out: &mut [f32]) {
     let n = p.len();
     let w = L::LANES;
     assert_eq!(out.len(), n, "output length differs from the point count");
-    // Exact chunks, zipped: the lengths are checked once for the whole loop instead of
-    // eight bounds checks per vector (two per coordinate slice, read or not).
-    let whole = n - n % w;
-    let chunks = p.x[..whole]
-        .chunks_exact(w)
-        .zip(p.y[..whole].chunks_exact(w))
-        .zip(p.z[..whole].chunks_exact(w))
-        .zip(p.t[..whole].chunks_exact(w))
-        .zip(out[..whole].chunks_exact_mut(w));
-    for ((((x, y), z), t), o) in chunks {
+    // Slices of the one length `n`, so that the full-vector test below is also the bounds
+    // check of every load and store.
+    let (x, y, z, t) = (&p.x[..n], &p.y[..n], &p.z[..n], &p.t[..n]);
+    let mut i = 0;
+    while i < n {
         // An empty `asm` block (`black_box(())`: no instruction, no operand) so that LLVM's
         // loop vectoriser leaves this loop alone: the body is already one vector per
         // operation, and the vectoriser otherwise sometimes "vectorises" the loop over
@@ -236,18 +265,42 @@ fn run_lanes<L: Real, K: Kernel>(k: &K, p: Points<'_>, out: &mut [f32]) {
         // scatters through stack copies of the lanes (see `axes!` for the same effect on
         // the kernels' own loops).
         core::hint::black_box(());
-        k.eval_lanes([L::load(x), L::load(y), L::load(z), L::load(t)])
-            .store(o);
-    }
-    let i = whole;
-    if i < n {
-        let rest = n - i;
-        let pad = |s: &[f32]| L::from_fn(|l| s[i + l.min(rest - 1)]);
-        let v = k.eval_lanes([pad(p.x), pad(p.y), pad(p.z), pad(p.t)]);
-        for (l, o) in out[i..].iter_mut().enumerate() {
-            *o = v.lane(l);
+        let full = i + w <= n;
+        let lanes = if full {
+            [
+                L::load(&x[i..i + w]),
+                L::load(&y[i..i + w]),
+                L::load(&z[i..i + w]),
+                L::load(&t[i..i + w]),
+            ]
+        } else {
+            let rest = n - i;
+            let pad = |s: &[f32]| L::from_fn(|l| s[i + l.min(rest - 1)]);
+            [pad(x), pad(y), pad(z), pad(t)]
+        };
+        let v = k.eval_lanes(lanes);
+        if full {
+            v.store(&mut out[i..i + w]);
+        } else {
+            for (l, o) in out[i..].iter_mut().enumerate() {
+                *o = v.lane(l);
+            }
         }
+        i += w;
     }
+}
+
+/// The value at one point through the block path at the preferred level: one vector whose
+/// lanes all hold the point (at the AVX2 and AVX-512 levels as cheap as one scalar lane),
+/// so no kernel needs a separate one-lane build.
+pub fn point_through_block<K: Kernel>(k: &K, p: [f32; 4]) -> f32 {
+    let mut out = [0.0];
+    k.eval_block_at(
+        crate::dispatch::preferred(),
+        Points::new(&[p[0]], &[p[1]], &[p[2]], &[p[3]]),
+        &mut out,
+    );
+    out[0]
 }
 
 /// A callback generic over the kernel type, for a field that is a family of specialised

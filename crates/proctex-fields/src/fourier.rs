@@ -1,5 +1,5 @@
 //! Fourier synthesis: periodic noise built in the frequency domain with a prescribed radial
-//! power spectrum — the tightest control of the spectrum (SPEC §5).
+//! power spectrum — the tightest control of the spectrum (Lewis 1989; Saupe in Peitgen & Saupe, *The Science of Fractal Images*, 1988, ch. 2).
 //!
 //! # Formula
 //! For a grid of `W × H (× D)` samples, every frequency `k = (u, v, w)` (signed, in cycles

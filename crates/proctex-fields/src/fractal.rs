@@ -3,7 +3,7 @@
 //! # Formula
 //! With octave frequencies `fᵢ = lacunarityⁱ`, amplitudes `aᵢ = gainⁱ` (turbulence's
 //! `aᵢ = A⁻ⁱ` is `gain = 1/A`; Musgrave's `fᵢ^−H` is `gain = lacunarity^−H`) and drift
-//! vectors `dᵢ` (SPEC §6), and `nᵢ = Noise(fᵢ·p + dᵢ)`:
+//! vectors `dᵢ` (Musgrave in Ebert et al., *Texturing and Modeling*, ch. 16), and `nᵢ = Noise(fᵢ·p + dᵢ)`:
 //!
 //! ```text
 //! fbm:         N = Σᵢ aᵢ·nᵢ

@@ -5,7 +5,7 @@
 //! is included by the chain rule). The value is the same computation as
 //! [`Kernel::eval_lanes`] and gives the same bits; the gradient is exact calculus on the
 //! piecewise polynomial the kernel evaluates (zero on the axes a kernel of lower
-//! dimension ignores). Bump mapping and normal maps (SPEC §8) use it instead of finite
+//! dimension ignores). Bump mapping and normal maps (Blinn 1978) use it instead of finite
 //! differences.
 //!
 //! # Example

@@ -671,7 +671,7 @@ lane_types!(pub F32x16, U32x16, M32x16, WIDTH16, 64, floor_native);
 
 // The AVX-512 level's lane types: `F32x16` with `lookup16` as one `vpermps`. They are
 // private to the crate, and the only code that creates a value of them is
-// `field::run_avx512`, which runs only after `dispatch::detected()` has found AVX-512 F
+// `Kernel::run_avx512`, which runs only after `dispatch::detected()` has found AVX-512 F
 // on the CPU: that is what makes the intrinsic below sound. (`F32x16` is public, so any
 // code on any CPU may use it; its `lookup16` stays the portable gather.)
 #[cfg(target_arch = "x86_64")]
@@ -681,7 +681,7 @@ lane_types!(pub(crate) Avx512F32, Avx512U32, Avx512M32, WIDTH16, 64, floor_nativ
     fn lookup16(table: &[f32; 16], idx: Avx512U32) -> Self {
         use core::arch::x86_64::{__m512, __m512i, _mm512_permutexvar_ps};
         // SAFETY: a value of `Avx512U32` exists only in code called from
-        // `field::run_avx512`, which is only entered on a CPU with AVX-512 F (see above),
+        // `Kernel::run_avx512`, which is only entered on a CPU with AVX-512 F (see above),
         // so the instruction exists. `__m512`/`__m512i` and the 64-byte lane arrays have the
         // same size, and every bit pattern is valid for both.
         unsafe {

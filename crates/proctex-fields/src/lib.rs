@@ -65,7 +65,7 @@ pub mod warp;
 pub mod worley;
 
 pub use field::{
-    run_kernel, run_kernel_at, run_lanes_at, BlockAt, Field, Kernel, KernelVisitor, LanesAt,
-    PointBuf, Points,
+    point_through_block, run_kernel, run_kernel_at, run_lanes_at, BlockAt, Field, Kernel,
+    KernelVisitor, LanesAt, PointBuf, Points,
 };
 pub use gradient::GradientKernel;

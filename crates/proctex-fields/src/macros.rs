@@ -24,7 +24,7 @@ macro_rules! compiled_here {
         }
         #[inline(never)]
         fn eval_point(&self, p: [f32; 4]) -> f32 {
-            self.eval_lanes(p)
+            $crate::field::point_through_block(self, p)
         }
     };
 }

@@ -1,4 +1,4 @@
-//! Perlin gradient noise in the seed's form: a gradient and a value at every lattice point.
+//! Perlin gradient noise in its 1985 form: a gradient and a value at every lattice point.
 //!
 //! # Formula
 //! Each lattice point `xᵢ` (integer coordinates) holds a random unit direction `g` — drawn
@@ -15,7 +15,7 @@
 //! At a lattice point every other corner's weight vanishes, so `N(xᵢ) = dᵢ` exactly. The
 //! weights sum to one, hence `|N| ≤ 1 + √n`.
 //! Source: K. Perlin, "An image synthesizer", SIGGRAPH 1985; the weight and support-value
-//! form follow the seed's description (SPEC §5).
+//! form follow that paper.
 //!
 //! The gradients and values live in 256-entry tables built per seed with [`SplitMix`];
 //! lattice points index them through the coordinate hash [`crate::hash::lattice`] of the
@@ -35,7 +35,7 @@
 //! | --- | --- | --- | --- |
 //! | `seed` | selects the tables and the hash | — | any `u32` |
 //! | `dims` | dimension | — | `1..=4` (clamped) |
-//! | `fade` | weight `w` ([`Fade`]; the seed's is `Cubic`, `Quintic` for C2) | `Cubic` | enum |
+//! | `fade` | weight `w` ([`Fade`]; Perlin 1985's is `Cubic`, `Quintic` for C2) | `Cubic` | enum |
 //! | `frequency` | lattice cells per unit | `1` | finite |
 //! | `period` | per-axis period in cells ([`crate::tiling::Period`]) | `[0; 4]` | `0` or `1..=2³¹` |
 //!
@@ -133,7 +133,7 @@ impl Perlin {
         }
     }
 
-    /// Replaces the weight function (the seed's cubic by default).
+    /// Replaces the weight function (Perlin 1985's cubic by default).
     #[must_use]
     pub fn with_fade(mut self, fade: Fade) -> Self {
         self.fade = fade;

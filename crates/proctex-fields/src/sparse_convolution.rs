@@ -29,7 +29,7 @@
 //! [`SparseConvolution::normalized`] divides the output by its square root, giving zero mean
 //! and unit variance. The power spectrum is `λ σ_a² |H(f)|²`, with `H` the Fourier transform
 //! of `h`. At low densities (2, 3) the impulses show; from about 10 per cell the result cannot
-//! be told from lattice noise (SPEC §5).
+//! be told from lattice noise (Lewis, "Algorithms for solid noise synthesis", SIGGRAPH 1989).
 //!
 //! # Output range
 //! Unbounded in principle (a sum of Poisson-many terms); the count per cell is truncated

@@ -13,7 +13,7 @@
 //! over the `2ⁿ` lattice points around `x` for the two-point weights (nearest, linear,
 //! cubic Hermite, quintic — see [`Fade`]) and over `4ⁿ` points for the four-point kernels
 //! (Catmull-Rom, cubic B-spline — see [`Spline4`]); 2D thus combines 4 or 16 values and 3D
-//! 8 or 64 (SPEC §5). The same code serves every dimension.
+//! 8 or 64. The same code serves every dimension.
 //!
 //! # Range
 //! `[−1, 1]` for the kernels with non-negative weights (nearest, linear, cubic, quintic,
@@ -23,7 +23,7 @@
 //! for linear interpolation) — the conformance suite checks it.
 //!
 //! Source: lattice value noise, Perlin 1985 and D. Peachey in Ebert et al., *Texturing and
-//! Modeling: A Procedural Approach*, ch. 2; interpolation kernels as in SPEC §4.
+//! Modeling: A Procedural Approach*, ch. 2; interpolation kernels: Catmull & Rom 1974, Keys 1981.
 //!
 //! # Parameters
 //! | name | meaning | default | range |

@@ -19,7 +19,7 @@
 //!
 //! with `δᵢ` the default fractal drift of octave `i` ([`crate::fractal::default_drift`]).
 //! With `dims = 2` only x and y are displaced (for 2D textures); t is never displaced.
-//! Source: the "space warped by 3D noise" of SPEC §5–6; Perlin 1985 (turbulence-warped
+//! Source: Perlin 1985 (turbulence-warped
 //! marble); Musgrave in Ebert et al., *Texturing and Modeling*, ch. 16 (domain distortion).
 //!
 //! # Output range

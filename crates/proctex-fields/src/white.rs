@@ -3,7 +3,7 @@
 //! # Formula
 //! `N(x) = v(⌊f·x⌋)`: the value of the lattice cell containing the (frequency-scaled)
 //! point, piecewise constant, uniform on `[−1, 1]`, and uncorrelated between cells — a
-//! flat ("white") spectrum up to the lattice frequency. Two ways to draw `v(c)` (SPEC §5):
+//! flat ("white") spectrum up to the lattice frequency. Two ways to draw `v(c)` (Ebert et al., *Texturing and Modeling*, ch. 2):
 //!
 //! - [`WhiteScheme::Table`], the classic table scheme: per seed, one random permutation
 //!   `Pₐ` of `0..256` per axis and a table `V` of 256 values. The low 8 bits of each

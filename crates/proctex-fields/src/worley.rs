@@ -32,9 +32,7 @@
 //!   unskewed with `G = (1 − 1/√(D+1))/D`. The skewed cube has volume `1/√(D+1)`, so the
 //!   lattice holds `ρ = D!·√(D+1)` (2D: 3.46, 3D: 12) points per unit volume; the domain is
 //!   divided by `ρ^{1/D}` before the lookup and the distances multiplied by it, so this mode
-//!   also has density 1 (one point per unit cell, like the cubic mode). (Before this was
-//!   fixed the domain was multiplied instead, giving density `ρ²` — 144 in 3D — which made
-//!   the tetrahedral gallery panels dark and their cells tiny.)
+//!   also has density 1 (one point per unit cell, like the cubic mode).
 //! - **Poisson** `{ mean }`: a Poisson number of points per cell (mean `λ`), uniform in the
 //!   cell — a true Poisson process of density `λ`. For it `E[F1] = 1/(2√λ)` in 2D (Euclidean).
 //!
@@ -200,14 +198,18 @@ trait MetricOp: Copy + Send + Sync {
     }
 }
 
+/// Euclidean distance, or its square (`squared`): the same compare space, so one kernel
+/// serves both; only [`MetricOp::finish`] (once per point) and the output scale differ.
 #[derive(Clone, Copy)]
-struct Euclid;
+struct Euclid {
+    squared: bool,
+}
+/// Manhattan `Σ|dᵢ|`, or Chebyshev `max |dᵢ|` (`max`): one kernel for both, the choice a
+/// branch on a value fixed for the block.
 #[derive(Clone, Copy)]
-struct SqEuclid;
-#[derive(Clone, Copy)]
-struct Manhattan;
-#[derive(Clone, Copy)]
-struct Chebyshev;
+struct Taxicab {
+    max: bool,
+}
 #[derive(Clone, Copy)]
 struct Minkowski {
     p: f32,
@@ -230,51 +232,35 @@ impl MetricOp for Euclid {
     }
     #[inline(always)]
     fn finish<R: Real>(self, c: R) -> R {
-        c.sqrt()
-    }
-    fn cmp_of(self, dist: f32) -> f32 {
-        dist * dist
-    }
-}
-impl MetricOp for SqEuclid {
-    #[inline(always)]
-    fn cmp<R: Real, const D: usize>(self, d: [R; D]) -> R {
-        sum_sq(d)
-    }
-    #[inline(always)]
-    fn finish<R: Real>(self, c: R) -> R {
-        c
+        if self.squared {
+            c
+        } else {
+            c.sqrt()
+        }
     }
     fn cmp_of(self, dist: f32) -> f32 {
         dist * dist
     }
     fn out_scale(self, k: f32) -> f32 {
-        k * k
-    }
-}
-impl MetricOp for Manhattan {
-    #[inline(always)]
-    fn cmp<R: Real, const D: usize>(self, d: [R; D]) -> R {
-        let mut s = d[0].abs();
-        for v in d.iter().skip(1) {
-            s = s + v.abs();
+        if self.squared {
+            k * k
+        } else {
+            k
         }
-        s
-    }
-    #[inline(always)]
-    fn finish<R: Real>(self, c: R) -> R {
-        c
-    }
-    fn cmp_of(self, dist: f32) -> f32 {
-        dist
     }
 }
-impl MetricOp for Chebyshev {
+impl MetricOp for Taxicab {
     #[inline(always)]
     fn cmp<R: Real, const D: usize>(self, d: [R; D]) -> R {
         let mut s = d[0].abs();
-        for v in d.iter().skip(1) {
-            s = s.max(v.abs());
+        if self.max {
+            for v in d.iter().skip(1) {
+                s = s.max(v.abs());
+            }
+        } else {
+            for v in d.iter().skip(1) {
+                s = s + v.abs();
+            }
         }
         s
     }
@@ -880,10 +866,10 @@ impl Worley {
 
     fn by_metric<V: KernelVisitor, const D: usize>(&self, v: V) -> V::Output {
         match self.metric {
-            Metric::Euclidean => self.by_points::<V, D, _>(Euclid, v),
-            Metric::SquaredEuclidean => self.by_points::<V, D, _>(SqEuclid, v),
-            Metric::Manhattan => self.by_points::<V, D, _>(Manhattan, v),
-            Metric::Chebyshev => self.by_points::<V, D, _>(Chebyshev, v),
+            Metric::Euclidean => self.by_points::<V, D, _>(Euclid { squared: false }, v),
+            Metric::SquaredEuclidean => self.by_points::<V, D, _>(Euclid { squared: true }, v),
+            Metric::Manhattan => self.by_points::<V, D, _>(Taxicab { max: false }, v),
+            Metric::Chebyshev => self.by_points::<V, D, _>(Taxicab { max: true }, v),
             Metric::Minkowski(e) => self.by_points::<V, D, _>(Minkowski { p: e, inv: 1.0 / e }, v),
         }
     }

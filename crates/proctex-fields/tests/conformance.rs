@@ -1,4 +1,4 @@
-//! Conformance suite for the lattice noise family (SPEC §5–6).
+//! Conformance suite for the lattice noise family: Perlin 1985/2002, Lewis 1989, Worley 1996, Lagae et al. 2009.
 //!
 //! One generic harness ([`check_case`]) runs every noise kind through the same properties:
 //! determinism, seed sensitivity, documented output range, batch == per-point bits,

@@ -1,5 +1,6 @@
-//! Every compiled instruction-set level gives the same bits as the portable path and as the
-//! one-lane scalar path, for every kernel of this crate.
+//! Every compiled instruction-set level gives the same bits as the portable path, and a point
+//! evaluated alone (`eval_point`, a block of one point) the same bits as in a block of
+//! many, for every kernel of this crate.
 
 use proctex_fields::dispatch::Level;
 use proctex_fields::distance::{AxisDistance, PlaneDistance};
@@ -52,7 +53,7 @@ fn check<K: Kernel>(name: &str, k: &K) {
         assert_eq!(
             scalar.to_bits(),
             reference[i].to_bits(),
-            "{name}: scalar vs lanes at {i}"
+            "{name}: one point alone vs in a block at {i}"
         );
     }
     for level in Level::available() {

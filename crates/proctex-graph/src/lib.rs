@@ -37,6 +37,7 @@
 pub mod compile;
 pub mod document;
 pub mod error;
+pub mod example;
 pub mod limits;
 pub mod material;
 mod nodes;

@@ -10,8 +10,8 @@
 //! ```
 //!
 //! A role the table does not bind falls back to the output of the role's own name (and
-//! `base_color` to an output `color`, then to the first colour output), so documents
-//! written before the table existed bake as they did.
+//! `base_color` to an output `color`, then to the first colour output), so a document
+//! without the table bakes by its output names.
 //!
 //! | role | kind | meaning |
 //! | --- | --- | --- |

@@ -1,4 +1,4 @@
-//! Caustics throughput: the seed's 11.8 million light rays traced through the water surface
+//! Caustics throughput: 11.8 million light rays traced through the water surface
 //! and splatted into the 512 × 512 light map, and the surface tabulation on its own.
 //!
 //! `cargo bench -p proctex-render --bench caustics`

@@ -1,5 +1,5 @@
 //! Caustics: sunlight refracted by an animated water surface, gathered on the pool floor
-//! into a light map, then a ray-traced view through the surface (SPEC §7).
+//! into a light map, then a ray-traced view through the surface (after Watt, "Light-water interaction using backward beam tracing", SIGGRAPH 1990, gathered forward into a light map).
 //!
 //! # Water surface
 //! The pool is one `L × L` tile of a periodic ocean: the height field, the floor and the
@@ -18,7 +18,7 @@
 //! `T(x, z) = ρ (cos 2πx/L, sin 2πx/L, cos 2πz/L, sin 2πz/L)`, `ρ = f L / 2π`: a flat
 //! (isometric up to the factor `f`) embedding of the periodic tile, so the noise tiles
 //! exactly with `f` lattice cells per unit length and keeps its statistics. The noise uses
-//! the quintic weight (C2, Perlin 2002) rather than the seed's cubic: caustics follow the
+//! the quintic weight (C2, Perlin 2002) rather than the 1985 cubic: caustics follow the
 //! surface's *curvature*, and the cubic weight's second derivative jumps on every lattice
 //! plane, which shows as straight bright lines in the light map. The two noises
 //! (different seeds) drift with different velocities `v_j` along x and z, so the
@@ -151,7 +151,7 @@ const TORUS_ROTATION: [[f32; 4]; 4] = {
 pub struct CausticsParams {
     /// Light map resolution `R` (`R × R` texels over the tile). Default 512.
     pub map_size: usize,
-    /// `M`: `M²` light rays. Default 3435 (11 799 225 rays, the seed's 11.8 million).
+    /// `M`: `M²` light rays. Default 3435 (11 799 225 rays).
     pub rays_per_side: usize,
     /// Ray placement. Default [`RaySampling::Jittered`].
     pub sampling: RaySampling,

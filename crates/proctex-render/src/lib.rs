@@ -1,6 +1,6 @@
 //! # proctex-render — the preview ray tracer and the caustics demo (front-end layer)
 //!
-//! A small Whitted-style ray tracer for judging textures by eye (SPEC §9): a pinhole
+//! A small Whitted-style ray tracer for judging textures by eye (Whitted, "An improved illumination model for shaded display", CACM 1980; pbrt-v4 for the conventions): a pinhole
 //! [`Camera`], [`Shape`]s (sphere, plane, box, triangle [`Mesh`] with a BVH, a procedural
 //! torus, OBJ files through [`obj`]), Phong shading whose colour, `kD`, `kS` and `h` come
 //! from a [`SurfaceShader`] per hit, bump mapping, point and directional [`Light`]s with
@@ -9,8 +9,7 @@
 //!
 //! - [`scene_file`]: TOML scene descriptions;
 //! - [`preview()`]: the material-ball scene for one material;
-//! - [`caustics`]: light refracted through an animated water surface onto a pool floor
-//!   (SPEC §7).
+//! - [`caustics`]: light refracted through an animated water surface onto a pool floor.
 //!
 //! Coordinates are right-handed with +y up; geometry is `f64`, fields are evaluated in
 //! `f32` at the hit point.

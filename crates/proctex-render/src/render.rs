@@ -15,7 +15,7 @@
 //! of `∂p/∂x = ∂u/∂x · ∂p/∂u + ∂v/∂x · ∂p/∂v` (pbrt 4th ed., §10.1.1).
 //!
 //! # Bump mapping
-//! A shader with a height `B(u, v)` displaces the surface to `P' = P + B·n` (SPEC §8). The
+//! A shader with a height `B(u, v)` displaces the surface to `P' = P + B·n` (Blinn, "Simulation of wrinkled surfaces", SIGGRAPH 1978). The
 //! renderer takes forward differences `∂B/∂u ≈ (B(u+Δu) − B(u))/Δu` with
 //! `Δu = ½(|∂u/∂x| + |∂u/∂y|)` (or `5·10⁻⁴` without footprint; likewise for `v`), as pbrt
 //! does (§10.5.3). With `N = ∂p/∂u × ∂p/∂v`, `σ = sign(N·n)`:

@@ -151,7 +151,7 @@ pub trait SurfaceShader: Send + Sync {
 
     /// The bump height `B` at the hit (a displacement along the normal, + outwards, in world
     /// units), or `None` for no bump. The renderer differentiates it by forward differences
-    /// along `u` and `v` (SPEC §8, pbrt §10.5.3).
+    /// along `u` and `v` (Blinn 1978; pbrt-v4 §10.5.3).
     fn height(&self, ctx: &ShadingContext) -> Option<f64> {
         let _ = ctx;
         None

@@ -122,6 +122,9 @@ pub enum AnimError {
     Gif(gif::EncodingError),
     /// The PNG encoder failed.
     Png(png::EncodingError),
+    /// A path with an extension that is no animation format (`x.webp`): an animation is a
+    /// `.gif`, a `.png`/`.apng` or a folder of frames.
+    Target(std::path::PathBuf),
     /// The producer of a streamed frame failed ([`write_animation_streamed`]).
     Frame {
         /// Index of the frame.
@@ -154,6 +157,12 @@ impl fmt::Display for AnimError {
             AnimError::Io(e) => write!(f, "i/o error: {e}"),
             AnimError::Gif(e) => write!(f, "GIF encoding failed: {e}"),
             AnimError::Png(e) => write!(f, "PNG encoding failed: {e}"),
+            AnimError::Target(path) => write!(
+                f,
+                "'{}': an animation is written as .gif, .png or .apng (APNG), or into a folder \
+                 of frames (a path without an extension, or ending in /)",
+                path.display()
+            ),
             AnimError::Frame { index, message } => write!(f, "frame {index}: {message}"),
         }
     }
@@ -537,9 +546,38 @@ fn sequence_stream(
     Ok(paths)
 }
 
-/// Writes an animation, choosing the format from the path: `.gif` → [`write_gif`], `.png` or
-/// `.apng` → [`write_apng`]; any other path is taken as a folder for
-/// [`write_frame_sequence`].
+/// What [`write_animation`] writes for a path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AnimTarget {
+    /// An animated GIF (`.gif`).
+    Gif,
+    /// An animated PNG (`.png`, `.apng`).
+    Apng,
+    /// A folder of `frame_NNNN.png` files (a path without an extension, one ending in `/`,
+    /// or an existing folder).
+    Frames,
+}
+
+impl AnimTarget {
+    /// The target for `path`, by its extension.
+    ///
+    /// # Errors
+    /// [`AnimError::Target`] for any other extension (`x.webp`), unless the path ends in `/`
+    /// or is an existing folder.
+    pub fn of(path: &Path) -> Result<AnimTarget, AnimError> {
+        let folder = path.as_os_str().to_string_lossy().ends_with(['/', '\\']) || path.is_dir();
+        match extension(path).as_deref() {
+            _ if folder => Ok(AnimTarget::Frames),
+            Some("gif") => Ok(AnimTarget::Gif),
+            Some("png" | "apng") => Ok(AnimTarget::Apng),
+            None => Ok(AnimTarget::Frames),
+            Some(_) => Err(AnimError::Target(path.to_path_buf())),
+        }
+    }
+}
+
+/// Writes an animation, choosing the format from the path ([`AnimTarget::of`]): `.gif` →
+/// [`write_gif`], `.png` or `.apng` → [`write_apng`], a folder → [`write_frame_sequence`].
 ///
 /// # Errors
 /// As the writer chosen.
@@ -563,8 +601,8 @@ pub fn write_animation<F: AsRef<[u8]>>(
 
 /// The largest side the format chosen for `path` stores.
 fn max_side(path: &Path) -> u32 {
-    match extension(path).as_deref() {
-        Some("gif") => u32::from(u16::MAX),
+    match AnimTarget::of(path) {
+        Ok(AnimTarget::Gif) => u32::from(u16::MAX),
         _ => i32::MAX as u32,
     }
 }
@@ -590,9 +628,11 @@ pub fn write_animation_streamed(
     opts: &AnimOptions,
     produce: &mut Produce<'_>,
 ) -> Result<(), AnimError> {
-    match extension(path).as_deref() {
-        Some("gif") => gif_stream(path, width, height, count, opts, produce),
-        Some("png" | "apng") => apng_stream(path, width, height, count, opts, produce),
-        _ => sequence_stream(path, width, height, count, opts, produce).map(|_| ()),
+    match AnimTarget::of(path)? {
+        AnimTarget::Gif => gif_stream(path, width, height, count, opts, produce),
+        AnimTarget::Apng => apng_stream(path, width, height, count, opts, produce),
+        AnimTarget::Frames => {
+            sequence_stream(path, width, height, count, opts, produce).map(|_| ())
+        }
     }
 }

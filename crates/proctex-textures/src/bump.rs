@@ -1,5 +1,5 @@
 //! Bump mapping: a scalar height `B` displaces the surface along its normal and the
-//! shading normal follows the displaced surface (SPEC §8; Blinn, "Simulation of wrinkled
+//! shading normal follows the displaced surface (Blinn, "Simulation of wrinkled
 //! surfaces", SIGGRAPH 1978; pbrt-v4 §10.5.3 "Bump Mapping").
 //!
 //! With the surface `P(u, v)`, its normal `N = ∂P/∂u × ∂P/∂v` and `N̂ = N/|N|`,

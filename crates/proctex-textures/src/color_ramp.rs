@@ -1,4 +1,4 @@
-//! Colour ramps: a colour spline `B` over a scalar (SPEC §6).
+//! Colour ramps: a colour spline `B` over a scalar (the colour spline of Ebert et al., *Texturing and Modeling*, ch. 2).
 //!
 //! # Formula
 //! With stops `(sᵢ, cᵢ)` sorted by position, a value `v` between `sᵢ` and `sᵢ₊₁` has the

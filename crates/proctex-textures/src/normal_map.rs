@@ -1,4 +1,4 @@
-//! Baking a height table into a tangent-space normal map (SPEC §8).
+//! Baking a height table into a tangent-space normal map (Blinn 1978; the tangent-space convention of glTF 2.0 and pbrt-v4 §10.5.3).
 //!
 //! The table is a height field over the texel grid, one texel apart in `u` (tangent, `+X`)
 //! and `v` (bitangent, `+Y`, up since `v = 0` is the bottom row; see `docs/tables.md`). With

@@ -1,5 +1,5 @@
 //! A table texture: context → mapping → table, magnified by interpolation and minified by
-//! the mip-map (SPEC §4).
+//! the mip-map (Williams, "Pyramidal parametrics", SIGGRAPH 1983; Greene & Heckbert 1986 for EWA).
 //!
 //! With the mapping's footprint measured in level-0 texels,
 //! `ρ = max(|(W·∂u/∂x, H·∂v/∂x)|, |(W·∂u/∂y, H·∂v/∂y)|)`:

@@ -722,9 +722,8 @@ fn reference_fingerprint() {
     let t = gray_scott_table(32, 24, g, &seeding, 42, 250, &|_, _| {}).unwrap();
     assert_eq!(
         fingerprint(&t),
-        // Session 5: the lattice hash key became `(seed ⊕ x·p₀) + y·p₁` (the xor key was
-        // symmetric under c → −c), which changes the seeding jitter; the structural tests
-        // above and the pictures were checked first.
+        // The seeding jitter comes from the lattice hash key `(seed ⊕ x·p₀) + y·p₁`; a change
+        // of it changes this value, and the structural tests above are checked first.
         0xc549_a41d_0d41_47bc,
         "fingerprint changed: {:#x}",
         fingerprint(&t)

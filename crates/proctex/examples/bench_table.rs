@@ -1,6 +1,9 @@
 //! Runs the benchmark workloads for a few seconds each and prints a markdown table of
 //! ns/sample per crate and the ratio peer/proctex, or with `--json` a JSON array of
-//! `{"workload", "crate", "ns_per_sample"}` objects.
+//! `{"workload", "crate", "ns_per_sample", "ratio", "cpu", "detected", "level"}` objects
+//! (`ratio` = peer time / proctex time, `null` for proctex's own row). The table's heading
+//! and every JSON row name the CPU model, the best level it supports and the level proctex
+//! ran at, so a figure always says where it came from.
 //!
 //! `cargo run --release -p proctex --example bench_table [-- --json] [--seconds S] [--quick]
 //! [--only WORKLOAD[/CRATE]]` (`--quick` uses grids 8 times smaller per side; `--only` runs
@@ -57,16 +60,35 @@ fn main() {
     if only.is_some() {
         eprintln!("samples evaluated: {evaluated}");
     }
+    let cpu = cpu_model();
+    let detected = level_name(proctex::fields::dispatch::detected());
+    let level = level_name(proctex::fields::dispatch::preferred());
+    let proctex_ns = |w: &str| {
+        results
+            .iter()
+            .find(|r| r.0 == w && r.1 == "proctex")
+            .map(|r| r.2)
+    };
     if json {
         let items: Vec<String> = results
             .iter()
             .map(|(w, k, ns)| {
-                format!("{{\"workload\": \"{w}\", \"crate\": \"{k}\", \"ns_per_sample\": {ns:.4}}}")
+                let ratio = match proctex_ns(w) {
+                    Some(b) if *k != "proctex" => format!("{:.3}", ns / b),
+                    _ => "null".into(),
+                };
+                format!(
+                    "{{\"workload\": \"{w}\", \"crate\": \"{k}\", \"ns_per_sample\": {ns:.4}, \
+                     \"ratio\": {ratio}, \"cpu\": {}, \"detected\": \"{detected}\", \
+                     \"level\": \"{level}\"}}",
+                    json_string(&cpu)
+                )
             })
             .collect();
         println!("[\n  {}\n]", items.join(",\n  "));
         return;
     }
+    println!("CPU: {cpu}; detected level: {detected}; proctex ran at: {level}\n");
     let crates = ["proctex", "noise", "fastnoise-lite", "simdnoise"];
     println!("| workload | {} |", crates.join(" | "));
     println!("|---|{}", "---|".repeat(crates.len()));
@@ -86,4 +108,31 @@ fn main() {
         println!("| {w} | {} |", cells.join(" | "));
     }
     println!("\nns/sample, one thread; (N×) = peer time / proctex time.");
+}
+
+/// The CPU's model name (`/proc/cpuinfo`), or "unknown".
+fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, v)| v.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown".into())
+}
+
+fn level_name(l: proctex::fields::dispatch::Level) -> &'static str {
+    use proctex::fields::dispatch::Level;
+    match l {
+        Level::Portable => "portable",
+        Level::Avx2 => "avx2",
+        Level::Avx512 => "avx512",
+    }
+}
+
+/// `s` as a JSON string literal.
+fn json_string(s: &str) -> String {
+    serde_json::Value::String(s.to_string()).to_string()
 }

@@ -13,9 +13,9 @@ use std::path::Path;
 
 use proctex_graph::render::to_display;
 use proctex_graph::{Budget, CompileOptions, CompiledOutput, Document, Graph};
-use proctex_tables::anim::{write_animation_streamed, AnimError, AnimOptions};
+use proctex_tables::anim::{write_animation_streamed, AnimError, AnimOptions, AnimTarget};
 use proctex_tables::color_space::linear_to_srgb;
-use proctex_tables::write::Depth;
+use proctex_tables::write::{Depth, WriteError};
 
 use crate::output::{check_size, render_output, Error, RenderOptions};
 
@@ -164,7 +164,8 @@ pub fn render_frames(
 }
 
 /// Renders and writes an animation to `path`: `.gif`, `.png`/`.apng` (APNG), or a folder
-/// of `frame_NNNN.png` files for any other path (a path ending in `/`). Frames are rendered
+/// of `frame_NNNN.png` files for a path without an extension (or ending in `/`); another
+/// extension is an error before any work. Frames are rendered
 /// one at a time and encoded as they come, so memory holds one frame (its float render and
 /// its RGB8 bytes) whatever the frame count; a failed frame leaves no file.
 pub fn animate(
@@ -173,6 +174,7 @@ pub fn animate(
     opts: &AnimateOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<(), Error> {
+    AnimTarget::of(path).map_err(|e| Error::Size(e.to_string()))?;
     let graph = checked_compile(doc, opts)?;
     let output = graph.output(opts.output.as_deref())?;
     let anim = AnimOptions::with_fps(opts.fps);
@@ -196,6 +198,10 @@ pub fn animate(
     match (written, failed) {
         (Ok(()), _) => Ok(()),
         (Err(_), Some(e)) => Err(e),
+        (Err(AnimError::Io(source)), None) => Err(Error::Write(WriteError::Io {
+            path: path.to_path_buf(),
+            source,
+        })),
         (Err(e), None) => Err(Error::Size(format!(
             "cannot write '{}': {e}",
             path.display()

@@ -74,7 +74,7 @@ fn panel(caption: &str, node: &str) -> Panel {
     }
 }
 
-/// The sheets of the seed's comparisons.
+/// The comparison sheets: noise kinds, interpolations, densities, turbulence, Worley.
 #[must_use]
 pub fn sheets() -> Vec<Sheet> {
     let kinds = vec![
@@ -284,4 +284,63 @@ pub fn write_gallery(dir: &Path, size: usize) -> Result<Vec<PathBuf>, output::Er
         written.push(path);
     }
     Ok(written)
+}
+
+/// Renders every node type's example document ([`proctex_graph::example::document`]) at
+/// `size` × `size` into `dir/TYPE.png`: the pictures of `docs/nodes.md`. The `image` node's
+/// example reads its `texture.png` from a temporary folder, where the `marble` preset is
+/// rendered first at 64 × 64. Returns the number of pictures written.
+///
+/// # Errors
+/// [`output::Error`] when a folder or file cannot be written or an example does not compile.
+pub fn write_node_pictures(dir: &Path, size: usize) -> Result<usize, output::Error> {
+    use proctex_graph::{example, registry, CompileOptions, FileAccess, Graph};
+    let io = |path: &Path, source| {
+        output::Error::Write(proctex_tables::write::WriteError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+    };
+    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+    let assets = std::env::temp_dir().join(format!("proctex-node-pictures-{}", std::process::id()));
+    std::fs::create_dir_all(&assets).map_err(|e| io(&assets, e))?;
+    let result = (|| {
+        let render = |doc: &proctex_graph::Document, side: usize| {
+            let opts = CompileOptions {
+                files: FileAccess::Under(assets.clone()),
+                ..CompileOptions::default()
+            };
+            let graph = Graph::compile_with(doc, &opts)?;
+            let raster = render_output(
+                graph.output(None)?,
+                &RenderOptions {
+                    width: side,
+                    height: side,
+                    ..RenderOptions::default()
+                },
+                &|_, _| {},
+            )?;
+            Ok::<_, output::Error>((graph, raster))
+        };
+        let marble =
+            proctex_graph::parse(crate::presets::find("marble").map_or("", |p| p.text), None)?;
+        let (graph, raster) = render(&marble, 64)?;
+        output::write_output(
+            &assets.join(example::EXAMPLE_IMAGE),
+            graph.output(None)?,
+            raster,
+            Depth::Eight,
+        )?;
+        let mut n = 0;
+        for spec in registry::all() {
+            let doc = proctex_graph::parse(&example::document(spec), Some(spec.name))?;
+            let (graph, raster) = render(&doc, size)?;
+            let path = dir.join(format!("{}.png", spec.name));
+            output::write_output(&path, graph.output(None)?, raster, Depth::Eight)?;
+            n += 1;
+        }
+        Ok(n)
+    })();
+    let _ = std::fs::remove_dir_all(&assets);
+    result
 }

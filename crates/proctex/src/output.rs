@@ -23,8 +23,10 @@ pub enum Error {
     Graph(GraphError),
     /// The file could not be written.
     Write(WriteError),
-    /// The requested size is invalid or too large.
+    /// The requested size or another option is invalid.
     Size(String),
+    /// The render would need more memory than [`MAX_RENDER_BYTES`].
+    Limit(String),
     /// The thread pool could not be built.
     Threads(String),
 }
@@ -34,7 +36,7 @@ impl fmt::Display for Error {
         match self {
             Error::Graph(e) => e.fmt(f),
             Error::Write(e) => e.fmt(f),
-            Error::Size(m) | Error::Threads(m) => f.write_str(m),
+            Error::Size(m) | Error::Limit(m) | Error::Threads(m) => f.write_str(m),
         }
     }
 }
@@ -165,7 +167,7 @@ pub fn check_size_for(
     if format == Format::Png && streams(width, height, channels, depth) {
         let need = streaming_bytes(width, height, channels, depth, 64);
         if need > MAX_RENDER_BYTES {
-            return Err(Error::Size(format!(
+            return Err(Error::Limit(format!(
                 "a streamed {width}x{height} PNG with {channels} channel(s) would need {} of memory per band; the limit is {}",
                 human(need),
                 human(MAX_RENDER_BYTES)
@@ -184,7 +186,7 @@ pub fn check_size(width: usize, height: usize, channels: usize, depth: Depth) ->
     }
     let need = render_bytes(width, height, channels, depth);
     if need > MAX_RENDER_BYTES {
-        return Err(Error::Size(format!(
+        return Err(Error::Limit(format!(
             "a {width}x{height} render with {channels} channel(s) would need {} of memory; the limit is {}",
             human(need),
             human(MAX_RENDER_BYTES)

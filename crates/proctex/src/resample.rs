@@ -1,4 +1,4 @@
-//! Resampling a table to a new size through one of the interpolation kernels of SPEC §4.
+//! Resampling a table to a new size through one of the interpolation kernels (nearest, bilinear, Catmull & Rom 1974, the prefiltered cubic B-spline of Unser 1999).
 //!
 //! Output texel `(k, l)` of a `W' × H'` result is the input table's interpolant evaluated at
 //! the output texel's centre `uv = ((k + ½)/W', (l + ½)/H')` (the texel convention of

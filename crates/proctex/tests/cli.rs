@@ -314,12 +314,12 @@ fn a_chain_twenty_thousand_deep_fails_cleanly_in_validate_and_render() {
     std::fs::write(&doc, chain_document(20_001)).unwrap();
     let doc = doc.to_str().unwrap();
     let o = proctex(&["validate", doc]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(4), "a limit: {}", stderr(&o));
     assert_clean_failure(&o, "node 'n0': its inputs nest 20001 nodes deep");
     assert_clean_failure(&o, "the limit is 256");
     let out = dir.path().join("deep.png");
     let o = proctex(&["render", doc, "-o", out.to_str().unwrap(), "--quiet"]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
     assert_clean_failure(&o, "nodes deep");
     assert_eq!(files_in(dir.path()), vec!["deep.toml"]);
 }
@@ -369,4 +369,188 @@ fn a_preview_with_millions_of_samples_per_pixel_is_refused() {
     assert_clean_failure(&o, "the preview would trace 4096000000 camera samples");
     assert_clean_failure(&o, "the limit is 67108864");
     assert!(files_in(dir.path()).is_empty());
+}
+
+/// The exit status of a failure names its class: 1 bad input, 2 usage, 3 I/O, 4 a limit.
+#[test]
+fn exit_statuses_name_the_class_of_a_failure() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    let out = out.to_str().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        "format = \"proctex/1\"\n[nodes.a]\ntype = \"perlinn\"\n[outputs.o]\nnode = \"a\"\n",
+    )
+    .unwrap();
+    let bad = bad.to_str().unwrap();
+    let missing_folder = dir.path().join("no/such/folder/x.png");
+    let cases: [(&[&str], i32, &str); 6] = [
+        (
+            &["render", "marble", "--frobnicate"],
+            2,
+            "unexpected argument",
+        ),
+        (
+            &["render", bad, "-o", out],
+            1,
+            "unknown node type 'perlinn'",
+        ),
+        (&["validate", bad], 1, "unknown node type 'perlinn'"),
+        (
+            &["render", "marble", "-o", missing_folder.to_str().unwrap()],
+            3,
+            "does not exist",
+        ),
+        (
+            &["render", "marble", "-o", out, "--size", "100000x100000"],
+            4,
+            "of memory; the limit is",
+        ),
+        (&["render", "marble", "-o", "x.webp"], 1, "webp"),
+    ];
+    for (args, status, needle) in cases {
+        let o = proctex(args);
+        assert_eq!(o.status.code(), Some(status), "{args:?}: {}", stderr(&o));
+        if status == 2 {
+            assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+        } else {
+            assert_clean_failure(&o, needle);
+        }
+    }
+    assert_eq!(files_in(dir.path()), vec!["bad.toml"]);
+}
+
+/// `--size` reads `N` and `WxH` in every command that has it; the square-only ones say so.
+#[test]
+fn every_size_flag_reads_n_and_wxh() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let sim = p("rd.png");
+    let o = proctex(&[
+        "simulate", "rd", "--size", "24x16", "--steps", "10", "-o", &sim, "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let png = decode(std::path::Path::new(&sim));
+    assert_eq!((png.width, png.height), (24, 16));
+    for size in ["16", "16x16"] {
+        let folder = p(&format!("maps{size}"));
+        let o = proctex(&["bake", "marble", "-o", &folder, "--size", size, "--quiet"]);
+        assert!(o.status.success(), "{size}: {}", stderr(&o));
+        let png = decode(&std::path::Path::new(&folder).join("albedo.png"));
+        assert_eq!((png.width, png.height), (16, 16));
+        let o = proctex(&["analyze", "clouds", "--size", size]);
+        assert!(o.status.success(), "{size}: {}", stderr(&o));
+    }
+    let o = proctex(&["bake", "marble", "-o", &p("m"), "--size", "16x8"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("square images (N or NxN)"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// One seed type: the same range and message in every command.
+#[test]
+fn every_seed_flag_has_one_type() {
+    for args in [
+        &["render", "marble", "-o", "x.png"][..],
+        &["simulate", "rd", "-o", "x.png"],
+        &["caustics", "-o", "x.png"],
+        &["bake", "marble", "-o", "maps"],
+    ] {
+        for seed in ["-1", "9223372036854775808", "seven"] {
+            let flag = format!("--seed={seed}");
+            let mut a = args.to_vec();
+            a.push(&flag);
+            let o = proctex(&a);
+            assert_eq!(o.status.code(), Some(2), "{a:?}");
+            assert!(
+                stderr(&o).contains("expected an integer from 0 to 9223372036854775807"),
+                "{a:?}: {}",
+                stderr(&o)
+            );
+        }
+    }
+}
+
+/// Shell completions and the manual page come from the same argument definitions.
+#[test]
+fn completions_and_the_man_page_list_every_command() {
+    let o = proctex(&["completions", "bash"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bash = String::from_utf8(o.stdout).unwrap();
+    assert!(bash.contains("complete -F"), "not a bash completion script");
+    for cmd in ["render", "bake", "serve", "zarr-verify", "completions"] {
+        assert!(
+            bash.contains(cmd),
+            "{cmd} missing from the bash completions"
+        );
+    }
+    let o = proctex(&["completions", "fish"]);
+    assert!(o.status.success() && !o.stdout.is_empty());
+    let o = proctex(&["completions", "tcsh"]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "an unknown shell is a usage error"
+    );
+    let o = proctex(&["man"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let man = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        man.starts_with(".ie") || man.contains(".TH proctex"),
+        "{}",
+        &man[..200]
+    );
+    assert!(man.contains("render") && man.contains("budget"));
+    let o = proctex(&["schema"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let schema: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(schema, proctex::graph::schema::schema());
+    let text = schema.to_string();
+    for spec in proctex::graph::registry::all() {
+        assert!(
+            text.contains(&format!("\"{}\"", spec.name)),
+            "{} missing",
+            spec.name
+        );
+    }
+}
+
+/// An animation path with an extension that is no animation format is an error, not a
+/// folder; a path without one is a folder of frames.
+#[test]
+fn an_animation_with_an_unknown_extension_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let webp = dir.path().join("x.webp");
+    let o = proctex(&[
+        "animate",
+        "marble",
+        "-o",
+        webp.to_str().unwrap(),
+        "--frames",
+        "2",
+        "--size",
+        "8",
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_clean_failure(&o, "an animation is written as .gif, .png or .apng");
+    assert!(files_in(dir.path()).is_empty());
+    let frames = dir.path().join("frames");
+    let o = proctex(&[
+        "animate",
+        "marble",
+        "-o",
+        frames.to_str().unwrap(),
+        "--frames",
+        "2",
+        "--size",
+        "8",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(files_in(&frames), vec!["frame_0000.png", "frame_0001.png"]);
 }

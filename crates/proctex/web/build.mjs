@@ -1,9 +1,10 @@
-// Builds the page into dist/: the bundled, minified script (esbuild, pinned by the lock
-// file), the style sheet and index.html. The output is byte-for-byte reproducible from
+// Builds the page's script into dist/app.js: the bundled, minified modules of src/ and
+// CodeMirror (esbuild, pinned by the lock file). The style sheet and index.html are served
+// from src/ as they are. The output is byte-for-byte reproducible from
 // package-lock.json and src/, so dist/ is committed and `cargo build` needs no Node.js;
 // CI rebuilds it and checks that nothing changed.
 import { build } from 'esbuild';
-import { copyFile, mkdir } from 'node:fs/promises';
+import { mkdir } from 'node:fs/promises';
 
 await mkdir('dist', { recursive: true });
 await build({
@@ -16,5 +17,3 @@ await build({
   outfile: 'dist/app.js',
   logLevel: 'warning',
 });
-await copyFile('src/app.css', 'dist/app.css');
-await copyFile('src/index.html', 'dist/index.html');

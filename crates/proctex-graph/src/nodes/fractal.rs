@@ -14,7 +14,7 @@ pub(crate) static FRACTAL: NodeSpec = NodeSpec {
     family: "combiners",
     summary: "fBm or turbulence: a sum of octaves of its source",
     doc: "N(p) = Σᵢ aᵢ·S(fᵢ·p + dᵢ) (fbm) or Σᵢ aᵢ·|S(fᵢ·p + dᵢ)| (turbulence), \
-          fᵢ = frequency·lacunarityⁱ, aᵢ = gainⁱ, drift dᵢ per octave (SPEC §6); \
+          fᵢ = frequency·lacunarityⁱ, aᵢ = gainⁱ, drift dᵢ per octave (Musgrave, Texturing and Modeling ch. 16); \
           with normalize the sum is divided by Σ aᵢ. Perlin 1985; Musgrave, Texturing and \
           Modeling ch. 16. The source is any scalar subgraph, evaluated once per octave.",
     params: &[

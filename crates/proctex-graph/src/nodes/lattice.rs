@@ -146,7 +146,7 @@ pub(crate) static VALUE: NodeSpec = NodeSpec {
           two-point weights (nearest, linear, smoothstep, quintic: 2ⁿ values) or four-point \
           cubic kernels (Catmull-Rom, B-spline: 4ⁿ values). Range [−1, 1] (Catmull-Rom \
           overshoots, |N| ≤ 1.25ⁿ); variance (1/3)·cⁿ with c = ∫Σw². Ebert et al., \
-          Texturing and Modeling, ch. 2; kernels as SPEC §4.",
+          Texturing and Modeling, ch. 2; kernels: Catmull & Rom 1974, Keys 1981.",
     params: &[
         FREQUENCY,
         DIMENSIONS,
@@ -189,7 +189,7 @@ fn compile_value(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
 pub(crate) static PERLIN: NodeSpec = NodeSpec {
     name: "perlin",
     family: "sources",
-    summary: "Perlin gradient noise: the seed's gradient + value form, or improved (2002)",
+    summary: "Perlin gradient noise: Perlin 1985's gradient + value form, or improved (2002)",
     doc: "variant = \"seed\": N(x) = Σ_corners Π w(x − xᵢ)·(dᵢ + gᵢ·(x − xᵢ)), \
           w(t) = 2|t|³ − 3t² + 1 (or quintic), unit gradients by rejection sampling, values d \
           in [−1, 1]; N = d at lattice points; bound 1 + √n (Perlin 1985). \
@@ -203,13 +203,13 @@ pub(crate) static PERLIN: NodeSpec = NodeSpec {
             name: "variant",
             kind: K::Choice(&["seed", "improved"]),
             default: D::Choice("seed"),
-            doc: "the seed's gradient + value form, or Perlin's improved noise",
+            doc: "Perlin 1985's gradient + value form, or Perlin's improved noise",
         },
         ParamSpec {
             name: "fade",
             kind: K::Choice(&["cubic", "quintic"]),
             default: D::Choice("cubic"),
-            doc: "weight function of the seed variant: the seed's cubic or the quintic",
+            doc: "weight function of the 1985 variant: its cubic or the quintic",
         },
         ParamSpec {
             name: "permutation",

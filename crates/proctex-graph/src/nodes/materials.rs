@@ -1,4 +1,4 @@
-//! Solid materials (SPEC §7): wood and marble, compiled from the distance fields, Perlin
+//! Solid materials (Perlin 1985; Peachey in Ebert et al., *Texturing and Modeling*, ch. 2): wood and marble, compiled from the distance fields, Perlin
 //! noise, fractal sums and colour ramps that other nodes use — each material is a small
 //! program of existing operations, not a kernel of its own.
 //!
@@ -59,7 +59,7 @@ pub(crate) static WOOD: NodeSpec = NodeSpec {
           its own seed); colour B(s) with the ramp repeating every unit of s, so there are \
           `rings` rings per unit of distance. `grain` stretches the noise along the axis \
           (its frequency along the axis is divided by 1 + grain), giving long fibres. \
-          SPEC §7; Peachey, Texturing and Modeling ch. 2. With amplitude 0 the colour \
+          Peachey, Texturing and Modeling ch. 2. With amplitude 0 the colour \
           depends on D only: the rings are exact circles. Not tileable; static in time.",
     params: &[
         ParamSpec {
@@ -121,7 +121,7 @@ pub(crate) static MARBLE: NodeSpec = NodeSpec {
           normal n; s = frequency·D + amplitude·Turb(p), Turb a normalised turbulence \
           (Σ gainⁱ·|N(2ⁱ·f·p + dᵢ)| / Σ gainⁱ over `octaves`, N seed-form Perlin noise, \
           f = turbulence_frequency); colour B(s) with the ramp repeating every unit of s. \
-          SPEC §7; Perlin 1985. With amplitude 0 the colour is constant on planes parallel \
+          Perlin, \"An image synthesizer\", SIGGRAPH 1985. With amplitude 0 the colour is constant on planes parallel \
           to the stratum plane. Not tileable; static in time.",
     params: &[
         ParamSpec {

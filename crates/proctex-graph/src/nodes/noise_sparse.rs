@@ -467,7 +467,7 @@ pub(crate) static WARP: NodeSpec = NodeSpec {
     summary: "domain warp: evaluates its source at a point displaced by noises",
     doc: "source(p + s·(dx(p), dy(p), dz(p))), t passes through; dz absent leaves z alone. \
           Chain warps (or warp a warp) for the iterated form of proctex_fields::warp. \
-          SPEC §5–6; Musgrave, Texturing and Modeling ch. 16.",
+          Perlin 1985 (turbulence-warped marble); Musgrave, Texturing and Modeling ch. 16.",
     params: &[
         ParamSpec {
             name: "source",

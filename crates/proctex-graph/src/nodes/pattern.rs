@@ -98,7 +98,7 @@ pub(crate) static PLANE_DISTANCE: NodeSpec = NodeSpec {
     name: "plane_distance",
     family: "patterns",
     summary: "signed distance to a plane (marble's strata)",
-    doc: "D(p) = n·(p − o) with n normalised. SPEC §7 (marble).",
+    doc: "D(p) = n·(p − o) with n normalised. Perlin 1985 (marble's stratum plane).",
     params: &[
         ParamSpec {
             name: "normal",
@@ -127,7 +127,7 @@ pub(crate) static AXIS_DISTANCE: NodeSpec = NodeSpec {
     name: "axis_distance",
     family: "patterns",
     summary: "distance to a line (wood's trunk axis)",
-    doc: "D(p) = |(p − o) − ((p − o)·a)·a| with a normalised. SPEC §7 (wood).",
+    doc: "D(p) = |(p − o) − ((p − o)·a)·a| with a normalised. Peachey, Texturing and Modeling ch. 2 (wood's trunk axis).",
     params: &[
         ParamSpec {
             name: "direction",

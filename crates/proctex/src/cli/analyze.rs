@@ -1,5 +1,6 @@
 //! `proctex analyze`.
 
+use super::error::{CliError, CliResult};
 use std::path::{Path, PathBuf};
 
 use proctex::analyze::{analyze, load_image, render_grid, write_plot, Options};
@@ -15,14 +16,14 @@ pub(crate) struct Args {
     /// Also write a plot (histogram + log-log spectrum) to this PNG.
     #[arg(short = 'o', long = "out")]
     out: Option<PathBuf>,
-    /// Render size for a graph (N×N).
-    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(2..=8192))]
+    /// Render size for a graph: N or NxN (square).
+    #[arg(long, default_value = "256", value_parser = super::parse_square::<2, 8192>)]
     size: u32,
     /// The graph output to analyse (default: the first); colours are reduced to luminance.
     #[arg(long)]
     output: Option<String>,
     /// Override the document seed of a graph.
-    #[arg(long, value_parser = clap::value_parser!(u64).range(0..=i64::MAX as u64))]
+    #[arg(long, value_parser = super::parse_seed)]
     seed: Option<u64>,
     /// Histogram bins.
     #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=1000))]
@@ -53,7 +54,7 @@ fn is_image(path: &str) -> bool {
     matches!(ext.as_deref(), Some("png" | "jpg" | "jpeg" | "exr")) && Path::new(path).is_file()
 }
 
-pub(crate) fn run(args: &Args) -> Result<(), String> {
+pub(crate) fn run(args: &Args) -> CliResult<()> {
     if let Some(out) = &args.out {
         if out
             .extension()
@@ -61,12 +62,15 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             .map(str::to_ascii_lowercase)
             != Some("png".into())
         {
-            return Err(format!("plot '{}' must be a .png file", out.display()));
+            return Err(CliError::input(format!(
+                "plot '{}' must be a .png file",
+                out.display()
+            )));
         }
-        proctex::output::check_target(out).map_err(|e| e.to_string())?;
+        proctex::output::check_target(out)?;
     }
     let grid = if is_image(&args.input) {
-        load_image(Path::new(&args.input)).map_err(|e| e.to_string())?
+        load_image(Path::new(&args.input))?
     } else {
         let graph_args = super::GraphArgs {
             graph: args.input.clone(),
@@ -75,16 +79,16 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             tileable: false,
         };
         let (graph, name) = input::compile(&graph_args)?;
-        let output = graph.output(Some(&name)).map_err(|e| e.to_string())?;
-        render_grid(output, args.size as usize).map_err(|e| e.to_string())?
+        let output = graph.output(Some(&name))?;
+        render_grid(output, args.size as usize)?
     };
     let opts = Options {
         bins: args.bins as usize,
         fit: args.fit,
     };
-    let report = analyze(&grid, &opts).map_err(|e| e.to_string())?;
+    let report = analyze(&grid, &opts)?;
     if let Some(out) = &args.out {
-        write_plot(&report, out).map_err(|e| e.to_string())?;
+        write_plot(&report, out)?;
     }
     print!("{}", report.to_text());
     Ok(())

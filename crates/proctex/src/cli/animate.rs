@@ -1,5 +1,6 @@
 //! `proctex animate`.
 
+use super::error::{CliError, CliResult};
 use std::path::PathBuf;
 
 use proctex::animate::{animate, AnimateOptions};
@@ -12,7 +13,7 @@ pub(crate) struct Args {
     /// An embedded preset, a .toml/.json file, or - for stdin.
     graph: String,
     /// Override the document seed.
-    #[arg(long, value_parser = clap::value_parser!(u64).range(0..=i64::MAX as u64))]
+    #[arg(long, value_parser = super::parse_seed)]
     seed: Option<u64>,
     /// The named output to use (default: the first).
     #[arg(long)]
@@ -47,7 +48,7 @@ pub(crate) struct Args {
     quiet: bool,
 }
 
-pub(crate) fn run(args: &Args) -> Result<(), String> {
+pub(crate) fn run(args: &Args) -> CliResult<()> {
     let doc = input::load(&args.graph, args.seed)?;
     let loop_period = if args.looping || args.period.is_some() {
         Some(
@@ -74,5 +75,5 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         bar.set_position(done as u64);
     });
     bar.finish_and_clear();
-    r.map_err(|e| e.to_string())
+    r.map_err(CliError::from)
 }

@@ -1,5 +1,6 @@
 //! `proctex bake`.
 
+use super::error::CliResult;
 use std::path::PathBuf;
 
 use proctex::bake::{bake_document, BakeOptions, HeightFormat, DEFAULT_STRENGTH};
@@ -43,15 +44,15 @@ pub(crate) struct Args {
     /// The folder to write the maps into (created when missing).
     #[arg(short = 'o', long = "out")]
     out: PathBuf,
-    /// Side of every map in pixels.
-    #[arg(long, default_value_t = 512, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    /// Side of every map in pixels: N or NxN (square).
+    #[arg(long, default_value = "512", value_parser = super::parse_square::<1, 65536>)]
     size: u32,
     /// Bake a tileable set: periodic lattice noise over the unit square (nodes that cannot
     /// tile are reported) and a normal map that wraps around the edges.
     #[arg(long)]
     tileable: bool,
     /// Override the document seed.
-    #[arg(long, value_parser = clap::value_parser!(u64).range(0..=i64::MAX as u64))]
+    #[arg(long, value_parser = super::parse_seed)]
     seed: Option<u64>,
     /// Normal-map convention.
     #[arg(long, value_enum, default_value = "opengl")]
@@ -91,7 +92,7 @@ pub(crate) struct Args {
     quiet: bool,
 }
 
-pub(crate) fn run(args: &Args) -> Result<(), String> {
+pub(crate) fn run(args: &Args) -> CliResult<()> {
     let doc = input::load(&args.graph, args.seed)?;
     let opts = BakeOptions {
         size: args.size as usize,
@@ -122,8 +123,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         bar.set_message(map.to_string());
         bar.set_length(total as u64);
         bar.set_position(done as u64);
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     bar.finish_and_clear();
     if !args.quiet {
         for f in &report.written {

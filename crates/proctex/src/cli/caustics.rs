@@ -1,5 +1,6 @@
 //! `proctex caustics`: sunlight refracted by animated water onto a pool floor.
 
+use super::error::{CliError, CliResult};
 use std::path::PathBuf;
 
 use proctex::output::{check_size, check_target};
@@ -37,30 +38,30 @@ pub(crate) struct Args {
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
     threads: Option<u32>,
     /// Seed of the water noise and the ray jitter.
-    #[arg(long, default_value_t = 7)]
-    seed: u32,
+    #[arg(long, default_value = "7", value_parser = super::parse_seed)]
+    seed: u64,
     /// No progress bar.
     #[arg(short, long)]
     quiet: bool,
 }
 
-pub(crate) fn run(args: &Args) -> Result<(), String> {
-    check_target(&args.out).map_err(|e| e.to_string())?;
+pub(crate) fn run(args: &Args) -> CliResult<()> {
+    check_target(&args.out)?;
     if let Some(l) = &args.lightmap {
-        check_target(l).map_err(|e| e.to_string())?;
+        check_target(l)?;
     }
-    check_size(args.size.0, args.size.1, 3, Depth::Eight).map_err(|e| e.to_string())?;
-    let n = samples_per_axis(args.spp).map_err(|e| e.to_string())?;
+    check_size(args.size.0, args.size.1, 3, Depth::Eight)?;
+    let n = samples_per_axis(args.spp)?;
     let side = (args.rays as f64).sqrt().ceil() as usize;
     let params = CausticsParams {
         map_size: args.map_size as usize,
         rays_per_side: side.max(1),
         time: args.time,
-        seed: args.seed,
+        seed: fold_seed(args.seed),
         threads: args.threads.map_or(0, |t| t as usize),
         ..CausticsParams::default()
     };
-    params.validate().map_err(|e| e.to_string())?;
+    params.validate()?;
     let view = CausticsView {
         width: args.size.0,
         height: args.size.1,
@@ -72,10 +73,16 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     };
-    let (map, image) = render_caustics(&params, &view, Some(&report)).map_err(|e| e.to_string())?;
+    let (map, image) = render_caustics(&params, &view, Some(&report))?;
     bar.finish_and_clear();
     if let Some(l) = &args.lightmap {
-        write_light_map(l, &map).map_err(|e| e.to_string())?;
+        write_light_map(l, &map)?;
     }
-    write_rgb(&args.out, &image, Depth::Eight).map_err(|e| e.to_string())
+    write_rgb(&args.out, &image, Depth::Eight).map_err(CliError::from)
+}
+
+/// The caustics' 32-bit noise seed from the command line's 64-bit one: `s ⊕ (s >> 32)`,
+/// which is `s` itself for every seed below 2³².
+fn fold_seed(s: u64) -> u32 {
+    (s ^ (s >> 32)) as u32
 }

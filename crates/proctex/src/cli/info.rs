@@ -1,5 +1,6 @@
 //! `proctex presets`, `show`, `validate` and `nodes`.
 
+use super::error::{CliError, CliResult};
 use proctex::graph::registry;
 use proctex::presets::{self, PRESETS};
 
@@ -12,14 +13,18 @@ pub(crate) fn presets() {
     }
 }
 
-pub(crate) fn show(name: &str) -> Result<(), String> {
-    let p = presets::find(name)
-        .ok_or_else(|| format!("no preset named '{name}' (presets: {})", presets::names()))?;
+pub(crate) fn show(name: &str) -> CliResult<()> {
+    let p = presets::find(name).ok_or_else(|| {
+        CliError::input(format!(
+            "no preset named '{name}' (presets: {})",
+            presets::names()
+        ))
+    })?;
     print!("{}", p.text);
     Ok(())
 }
 
-pub(crate) fn validate(arg: &str) -> Result<(), String> {
+pub(crate) fn validate(arg: &str) -> CliResult<()> {
     let doc = input::load(arg, None)?;
     input::compile_doc(&doc)?;
     let outputs: Vec<&str> = doc.outputs.iter().map(|o| o.name.as_str()).collect();
@@ -31,8 +36,35 @@ pub(crate) fn validate(arg: &str) -> Result<(), String> {
     Ok(())
 }
 
-pub(crate) fn nodes(which: Option<&str>) -> Result<(), String> {
-    match which {
+/// Arguments of `proctex nodes`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct NodesArgs {
+    /// A node type: its parameters, ranges, defaults, formula and source.
+    node_type: Option<String>,
+    /// With a node type: print a complete graph document using it instead (it renders:
+    /// `proctex nodes fractal --example | proctex render - -o f.png`).
+    #[arg(long, requires = "node_type")]
+    example: bool,
+    /// Print the reference of every node type in Markdown (`docs/nodes.md`).
+    #[arg(long, conflicts_with_all = ["node_type", "pictures"])]
+    markdown: bool,
+    /// Render every node type's example into this folder as TYPE.png (64 × 64), the
+    /// pictures of `docs/nodes.md`.
+    #[arg(long, value_name = "DIR", conflicts_with = "node_type")]
+    pictures: Option<std::path::PathBuf>,
+}
+
+pub(crate) fn nodes(args: &NodesArgs) -> CliResult<()> {
+    if args.markdown {
+        print!("{}", proctex::graph::example::markdown());
+        return Ok(());
+    }
+    if let Some(dir) = &args.pictures {
+        let written = proctex::gallery::write_node_pictures(dir, 64)?;
+        println!("wrote {written} pictures into {}", dir.display());
+        return Ok(());
+    }
+    match args.node_type.as_deref() {
         None => {
             for s in registry::all() {
                 println!("{:<20} {:<13} {}", s.name, s.family, s.summary);
@@ -41,8 +73,15 @@ pub(crate) fn nodes(which: Option<&str>) -> Result<(), String> {
         }
         Some(name) => {
             let s = registry::find(name).ok_or_else(|| {
-                format!("unknown node type '{name}' (valid: {})", registry::names())
+                CliError::input(format!(
+                    "unknown node type '{name}' (valid: {})",
+                    registry::names()
+                ))
             })?;
+            if args.example {
+                print!("{}", proctex::graph::example::document(s));
+                return Ok(());
+            }
             println!("{} ({}): {}\n", s.name, s.family, s.summary);
             println!("{}\n", s.doc);
             println!(
@@ -58,6 +97,7 @@ pub(crate) fn nodes(which: Option<&str>) -> Result<(), String> {
                     p.doc
                 );
             }
+            println!("\nExample: proctex nodes {} --example", s.name);
             Ok(())
         }
     }

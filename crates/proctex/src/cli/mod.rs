@@ -4,6 +4,7 @@ mod analyze;
 mod animate;
 mod bake;
 mod caustics;
+mod error;
 mod gallery;
 mod info;
 mod input;
@@ -17,6 +18,8 @@ mod serve;
 mod simulate;
 
 use clap::{Parser, Subcommand};
+
+pub(crate) use error::{CliError, CliResult};
 
 /// proctex: procedural textures from texture graphs.
 #[derive(Debug, Parser)]
@@ -61,7 +64,7 @@ pub(crate) struct GraphArgs {
     /// An embedded preset (see `proctex presets`), a .toml/.json file, or - for stdin.
     pub(crate) graph: String,
     /// Override the document seed.
-    #[arg(long, value_parser = clap::value_parser!(u64).range(0..=i64::MAX as u64))]
+    #[arg(long, value_parser = parse_seed)]
     pub(crate) seed: Option<u64>,
     /// The named output to use (default: the first).
     #[arg(long)]
@@ -99,10 +102,7 @@ enum Command {
         graph: String,
     },
     /// List the node types, or describe one with its parameters.
-    Nodes {
-        /// A node type.
-        node_type: Option<String>,
-    },
+    Nodes(info::NodesArgs),
     /// Render an animation (GIF, APNG or a frame folder); frame k is at t = k / fps.
     Animate(animate::Args),
     /// Run a simulation (reaction-diffusion) and write its result.
@@ -126,11 +126,36 @@ enum Command {
     /// Serve the playground: a live texture editor in the browser and its HTTP API.
     #[cfg(feature = "serve")]
     Serve(serve::Args),
+    /// Print the JSON Schema of the graph format (for editors: VS Code with Taplo, …).
+    Schema,
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell) to stdout.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+    /// Print the manual page (roff) to stdout: `proctex man > proctex.1`.
+    Man,
+}
+
+/// Writes the completion script of `shell` to stdout.
+fn completions(shell: clap_complete::Shell) -> CliResult {
+    use clap::CommandFactory;
+    let mut cmd = Cli::command();
+    clap_complete::generate(shell, &mut cmd, "proctex", &mut std::io::stdout());
+    Ok(())
+}
+
+/// Writes the manual page to stdout.
+fn man() -> CliResult {
+    use clap::CommandFactory;
+    clap_mangen::Man::new(Cli::command())
+        .render(&mut std::io::stdout())
+        .map_err(|e| CliError::io(format!("cannot write: {e}")))
 }
 
 #[cfg(feature = "zarr")]
-fn zarr_verify(store: &std::path::Path) -> Result<(), String> {
-    let v = proctex::zarr::verify(store).map_err(|e| e.to_string())?;
+fn zarr_verify(store: &std::path::Path) -> CliResult<()> {
+    let v = proctex::zarr::verify(store)?;
     let shape: Vec<String> = v.shape.iter().map(u64::to_string).collect();
     println!(
         "{}: array {}, {} chunks, {} missing",
@@ -148,12 +173,12 @@ fn zarr_verify(store: &std::path::Path) -> Result<(), String> {
     if v.missing.is_empty() {
         Ok(())
     } else {
-        Err(format!(
+        Err(CliError::input(format!(
             "{} of {} chunks are missing from '{}'",
             v.missing.len(),
             v.chunks,
             store.display()
-        ))
+        )))
     }
 }
 
@@ -178,19 +203,40 @@ pub(crate) fn parse_size(s: &str) -> Result<(usize, usize), String> {
     Ok((w, h))
 }
 
-/// Runs a parsed command; the error is the one line to print.
-pub(crate) fn run(cli: Cli) -> Result<(), String> {
-    let _ = BUDGET.set(cli.budget);
-    dispatch(cli.command).map_err(|e| {
-        if e.contains("the budget is") || e.contains("camera samples") {
-            format!("{e} (--budget N multiplies the limits by N)")
-        } else {
-            e
-        }
-    })
+/// Parses a `--seed`: the one seed type of every command, an integer `0 ≤ s < 2⁶³` (a
+/// document's `seed`, a TOML integer, has the same range).
+pub(crate) fn parse_seed(s: &str) -> Result<u64, String> {
+    match s.trim().parse::<u64>() {
+        Ok(v) if v <= i64::MAX as u64 => Ok(v),
+        _ => Err(format!(
+            "invalid seed '{s}': expected an integer from 0 to {}",
+            i64::MAX
+        )),
+    }
 }
 
-fn dispatch(command: Command) -> Result<(), String> {
+/// Parses the `--size` of a command that makes square images: `N` or `NxN`, with
+/// `LO ≤ N ≤ HI`.
+pub(crate) fn parse_square<const LO: u32, const HI: u32>(s: &str) -> Result<u32, String> {
+    let (w, h) = parse_size(s)?;
+    if w != h {
+        return Err(format!(
+            "invalid size '{s}': this command makes square images (N or NxN)"
+        ));
+    }
+    match u32::try_from(w) {
+        Ok(n) if (LO..=HI).contains(&n) => Ok(n),
+        _ => Err(format!("invalid size '{s}': the side must be {LO} to {HI}")),
+    }
+}
+
+/// Runs a parsed command.
+pub(crate) fn run(cli: Cli) -> CliResult {
+    let _ = BUDGET.set(cli.budget);
+    dispatch(cli.command)
+}
+
+fn dispatch(command: Command) -> CliResult<()> {
     match command {
         Command::Render(args) => render::run(&args),
         Command::Bake(args) => bake::run(&args),
@@ -203,7 +249,7 @@ fn dispatch(command: Command) -> Result<(), String> {
         }
         Command::Show { preset } => info::show(&preset),
         Command::Validate { graph } => info::validate(&graph),
-        Command::Nodes { node_type } => info::nodes(node_type.as_deref()),
+        Command::Nodes(args) => info::nodes(&args),
         Command::Sample { graph } => sample::run(&graph),
         Command::Animate(args) => animate::run(&args),
         Command::Simulate(args) => simulate::run(&args),
@@ -213,5 +259,13 @@ fn dispatch(command: Command) -> Result<(), String> {
         Command::Serve(args) => serve::run(&args),
         #[cfg(feature = "zarr")]
         Command::ZarrVerify { store } => zarr_verify(&store),
+        Command::Completions { shell } => completions(shell),
+        Command::Man => man(),
+        Command::Schema => {
+            let text = serde_json::to_string_pretty(&proctex::graph::schema::schema())
+                .map_err(|e| CliError::io(format!("cannot write: {e}")))?;
+            println!("{text}");
+            Ok(())
+        }
     }
 }

@@ -1,6 +1,7 @@
 //! `proctex preview`: a graph as the material of an object in the material-ball scene, or
 //! a scene file whose materials are graphs.
 
+use super::error::{CliError, CliResult};
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -55,7 +56,7 @@ pub(crate) struct Args {
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     time: f32,
     /// Override the document seed.
-    #[arg(long, value_parser = clap::value_parser!(u64).range(0..=i64::MAX as u64))]
+    #[arg(long, value_parser = super::parse_seed)]
     seed: Option<u64>,
     /// No lights, white ambient: the pixels show the material colour unshaded.
     #[arg(long)]
@@ -73,31 +74,37 @@ fn parse_mapping(s: &str) -> Result<MaterialMapping, String> {
 }
 
 impl Args {
-    fn material(&self, arg: &str) -> Result<GraphMaterial, String> {
+    fn material(&self, arg: &str) -> CliResult<GraphMaterial> {
         let doc = input::load(arg, self.seed)?;
         let graph = input::compile_doc(&doc)?;
         Ok(GraphMaterial::new(&graph)
-            .map_err(|e| format!("{arg}: {e}"))?
+            .map_err(|e| CliError::input(format!("{arg}: {e}")))?
             .with_mapping(self.mapping)
             .with_bump(self.bump)
             .with_time(self.time))
     }
 }
 
-pub(crate) fn run(args: &Args) -> Result<(), String> {
+pub(crate) fn run(args: &Args) -> CliResult<()> {
     if !args.bump.is_finite() {
-        return Err(format!("--bump must be finite, got {}", args.bump));
+        return Err(CliError::input(format!(
+            "--bump must be finite, got {}",
+            args.bump
+        )));
     }
     if !args.time.is_finite() {
-        return Err(format!("--time must be finite, got {}", args.time));
+        return Err(CliError::input(format!(
+            "--time must be finite, got {}",
+            args.time
+        )));
     }
     let depth = if args.depth == 16 {
         Depth::Sixteen
     } else {
         Depth::Eight
     };
-    check_target(&args.out).map_err(|e| e.to_string())?;
-    samples_per_axis(args.spp).map_err(|e| e.to_string())?;
+    check_target(&args.out)?;
+    samples_per_axis(args.spp)?;
     let settings = PreviewSettings {
         width: args.size.0,
         height: args.size.1,
@@ -113,7 +120,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     };
     let image = if let Some(scene) = &args.scene {
         let folder = scene.parent().map(Path::to_path_buf).unwrap_or_default();
-        let failure: RefCell<Option<String>> = RefCell::new(None);
+        let failure: RefCell<Option<CliError>> = RefCell::new(None);
         let lookup = |name: &str| -> Option<Arc<dyn SurfaceShader>> {
             let local = folder.join(name);
             let arg = if Path::new(name).is_file() || presets::find(name).is_some() {
@@ -128,26 +135,26 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
                 Err(e) => {
                     failure
                         .borrow_mut()
-                        .get_or_insert(format!("material '{name}': {e}"));
+                        .get_or_insert(e.context(&format!("material '{name}'")));
                     None
                 }
             }
         };
         let file = load_graph_scene(scene, &lookup)
-            .map_err(|e| failure.borrow_mut().take().unwrap_or_else(|| e.to_string()))?;
+            .map_err(|e| failure.borrow_mut().take().unwrap_or_else(|| e.into()))?;
         let (w, h) = (
             file.width.unwrap_or(settings.width),
             file.height.unwrap_or(settings.height),
         );
-        check_size(w, h, 3, depth).map_err(|e| e.to_string())?;
-        render_scene_file(&file, &settings, Some(&report)).map_err(|e| e.to_string())?
+        check_size(w, h, 3, depth)?;
+        render_scene_file(&file, &settings, Some(&report))?
     } else {
-        check_size(settings.width, settings.height, 3, depth).map_err(|e| e.to_string())?;
-        let object = PreviewObject::parse(&args.object).map_err(|e| e.to_string())?;
+        check_size(settings.width, settings.height, 3, depth)?;
+        let object = PreviewObject::parse(&args.object)?;
         let graph = args.graph.as_deref().unwrap_or("-");
         let material = args.material(graph)?;
-        render_preview(&material, &object, &settings, Some(&report)).map_err(|e| e.to_string())?
+        render_preview(&material, &object, &settings, Some(&report))?
     };
     bar.finish_and_clear();
-    write_rgb(&args.out, &image, depth).map_err(|e| e.to_string())
+    write_rgb(&args.out, &image, depth).map_err(CliError::from)
 }

@@ -1,5 +1,6 @@
 //! `proctex render`.
 
+use super::error::{CliError, CliResult};
 use std::path::PathBuf;
 
 use proctex::output::{
@@ -64,10 +65,10 @@ fn parse_shard(s: &str) -> Result<(u64, u64), String> {
 }
 
 #[cfg(feature = "zarr")]
-fn run_zarr(args: &Args) -> Result<(), String> {
+fn run_zarr(args: &Args) -> CliResult<()> {
     use proctex::zarr::{render_shard, ZarrJob};
     let (graph, name, doc) = input::compile_with_doc(&args.graph)?;
-    let output = graph.output(Some(&name)).map_err(|e| e.to_string())?;
+    let output = graph.output(Some(&name))?;
     let document = doc.to_toml();
     let job = ZarrJob {
         width: args.size.0 as u64,
@@ -83,8 +84,7 @@ fn run_zarr(args: &Args) -> Result<(), String> {
     let n = render_shard(output, &job, &document, &args.out, &|done, total| {
         bar.set_length(total);
         bar.set_position(done);
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     bar.finish_and_clear();
     if !args.quiet {
         println!(
@@ -97,7 +97,7 @@ fn run_zarr(args: &Args) -> Result<(), String> {
     Ok(())
 }
 
-pub(crate) fn run(args: &Args) -> Result<(), String> {
+pub(crate) fn run(args: &Args) -> CliResult<()> {
     if args.out.extension().is_some_and(|e| e == "zarr") {
         #[cfg(feature = "zarr")]
         return run_zarr(args);
@@ -118,21 +118,19 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         },
         window: args.region,
     };
-    check_target(&args.out).map_err(|e| e.to_string())?;
+    check_target(&args.out)?;
     let (graph, name) = input::compile(&args.graph)?;
-    let output = graph.output(Some(&name)).map_err(|e| e.to_string())?;
+    let output = graph.output(Some(&name))?;
     let channels = output.program.channels();
-    let format = Format::from_path(&args.out).map_err(|e| e.to_string())?;
-    proctex::output::check_size_for(format, opts.width, opts.height, channels, opts.depth)
-        .map_err(|e| e.to_string())?;
+    let format = Format::from_path(&args.out)?;
+    proctex::output::check_size_for(format, opts.width, opts.height, channels, opts.depth)?;
     if format == Format::Png && streams(opts.width, opts.height, channels, opts.depth) {
         // Large PNGs are rendered and encoded band by band: memory stays at one band.
         let bar = progress::bar(args.quiet, "rows");
         render_to_png_streaming(&args.out, output, &opts, &|done, total| {
             bar.set_length(total as u64);
             bar.set_position(done as u64);
-        })
-        .map_err(|e| e.to_string())?;
+        })?;
         bar.finish_and_clear();
         return Ok(());
     }
@@ -140,8 +138,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     let raster = render_output(output, &opts, &|done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     bar.finish_and_clear();
-    write_output(&args.out, output, raster, opts.depth).map_err(|e| e.to_string())
+    write_output(&args.out, output, raster, opts.depth).map_err(CliError::from)
 }

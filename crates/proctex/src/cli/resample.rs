@@ -1,5 +1,6 @@
 //! `proctex resample`.
 
+use super::error::{CliError, CliResult};
 use std::path::PathBuf;
 
 use proctex::output::check_target;
@@ -57,9 +58,9 @@ pub(crate) struct Args {
     depth: u8,
 }
 
-pub(crate) fn run(args: &Args) -> Result<(), String> {
-    check_target(&args.out).map_err(|e| e.to_string())?;
-    let table = load_table(&args.input, LoadOptions::default()).map_err(|e| e.to_string())?;
+pub(crate) fn run(args: &Args) -> CliResult<()> {
+    check_target(&args.out)?;
+    let table = load_table(&args.input, LoadOptions::default())?;
     let interpolation = match args.filter {
         Filter::Nearest => Interpolation::Nearest,
         Filter::Bilinear => Interpolation::Bilinear,
@@ -71,8 +72,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         WrapArg::Clamp => Wrap::Clamp,
         WrapArg::Mirror => Wrap::Mirror,
     });
-    let out = resample(&table, args.size.0, args.size.1, interpolation, wrap)
-        .map_err(|e| e.to_string())?;
+    let out = resample(&table, args.size.0, args.size.1, interpolation, wrap)?;
     // Colour images were decoded from sRGB (docs/tables.md, Loading): encode them back.
     let space = if out.channels() >= 3 {
         ColorSpace::Srgb
@@ -84,6 +84,5 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     } else {
         Depth::Eight
     };
-    write_image(&args.out, out.as_raster(), WriteOptions { depth, space })
-        .map_err(|e| e.to_string())
+    write_image(&args.out, out.as_raster(), WriteOptions { depth, space }).map_err(CliError::from)
 }

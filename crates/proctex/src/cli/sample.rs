@@ -1,23 +1,21 @@
 //! `proctex sample`: values at points read from stdin.
 
+use super::error::{CliError, CliResult};
 use std::io::{BufRead, BufWriter, Write};
 
 use super::{input, GraphArgs};
 
-pub(crate) fn run(args: &GraphArgs) -> Result<(), String> {
+pub(crate) fn run(args: &GraphArgs) -> CliResult<()> {
     let (graph, name) = input::compile(args)?;
-    let program = &graph
-        .output(Some(&name))
-        .map_err(|e| e.to_string())?
-        .program;
+    let program = &graph.output(Some(&name))?.program;
     let mut scratch = program.scratch();
     let stdout = std::io::stdout();
     let mut out = BufWriter::new(stdout.lock());
     let mut values = vec![0.0f32; program.channels()];
     for (n, line) in std::io::stdin().lock().lines().enumerate() {
-        let line = line.map_err(|e| format!("cannot read stdin: {e}"))?;
+        let line = line.map_err(|e| CliError::io(format!("cannot read stdin: {e}")))?;
         let Some(q) = proctex::sample::parse_point_line(&line)
-            .map_err(|e| format!("stdin line {}: {e}", n + 1))?
+            .map_err(|e| CliError::input(format!("stdin line {}: {e}", n + 1)))?
         else {
             continue;
         };
@@ -28,7 +26,9 @@ pub(crate) fn run(args: &GraphArgs) -> Result<(), String> {
         );
         // `{}` prints the shortest decimal that parses back to the same f32.
         let text: Vec<String> = values.iter().map(|v| format!("{v}")).collect();
-        writeln!(out, "{}", text.join(" ")).map_err(|e| format!("cannot write: {e}"))?;
+        writeln!(out, "{}", text.join(" "))
+            .map_err(|e| CliError::io(format!("cannot write: {e}")))?;
     }
-    out.flush().map_err(|e| format!("cannot write: {e}"))
+    out.flush()
+        .map_err(|e| CliError::io(format!("cannot write: {e}")))
 }

@@ -1,5 +1,6 @@
 //! `proctex serve`.
 
+use super::error::{CliError, CliResult};
 use std::net::{IpAddr, Ipv4Addr, SocketAddr};
 use std::path::PathBuf;
 
@@ -23,10 +24,13 @@ pub(crate) struct Args {
     open: bool,
 }
 
-pub(crate) fn run(args: &Args) -> Result<(), String> {
+pub(crate) fn run(args: &Args) -> CliResult<()> {
     if let Some(dir) = &args.assets {
         if !dir.is_dir() {
-            return Err(format!("--assets '{}' is not a folder", dir.display()));
+            return Err(CliError::input(format!(
+                "--assets '{}' is not a folder",
+                dir.display()
+            )));
         }
     }
     let config = Config {
@@ -42,5 +46,5 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             let _ = std::process::Command::new("xdg-open").arg(&url).spawn();
         }
     })
-    .map_err(|e| format!("cannot serve on {addr}: {e}"))
+    .map_err(|e| CliError::io(format!("cannot serve on {addr}: {e}")))
 }

@@ -4,6 +4,7 @@
 //! grey = (v − min v) / (max v − min v) (0 for a constant grid). EXR holds the raw v.
 //! Image rows are top row first: the simulation's last row is at the top.
 
+use super::error::{CliError, CliResult};
 use std::path::PathBuf;
 
 use proctex::output::check_target;
@@ -36,14 +37,14 @@ pub(crate) struct Args {
     /// Time step (must respect the explicit-Euler stability bound).
     #[arg(long)]
     dt: Option<f32>,
-    /// Grid side in cells (square grid).
-    #[arg(long, default_value_t = 256)]
-    size: usize,
+    /// Grid size in cells, WxH (or N for a square).
+    #[arg(long, default_value = "256", value_parser = super::parse_size)]
+    size: (usize, usize),
     /// Steps to run.
     #[arg(long, default_value_t = 5000)]
     steps: usize,
     /// Seed of the initial state.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value = "1", value_parser = super::parse_seed)]
     seed: u64,
     /// The image to write: .png (v normalised, grey) or .exr (raw v).
     #[arg(short = 'o', long = "out")]
@@ -63,14 +64,14 @@ enum Model {
     Rd,
 }
 
-pub(crate) fn run(args: &Args) -> Result<(), String> {
-    check_target(&args.out).map_err(|e| e.to_string())?;
+pub(crate) fn run(args: &Args) -> CliResult<()> {
+    check_target(&args.out)?;
     let Model::Rd = args.model;
     let preset = GrayScottPreset::from_name(&args.preset).ok_or_else(|| {
-        format!(
+        CliError::input(format!(
             "unknown preset '{}' (valid: spots, stripes, labyrinth, holes, mitosis)",
             args.preset
-        )
+        ))
     })?;
     let mut model = GrayScott::preset(preset);
     if let Some(f) = args.feed {
@@ -88,9 +89,13 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     if let Some(dt) = args.dt {
         model.dt = dt;
     }
-    let mut sim =
-        Simulation::gray_scott(args.size, args.size, model, &Seeding::default(), args.seed)
-            .map_err(|e| e.to_string())?;
+    let mut sim = Simulation::gray_scott(
+        args.size.0,
+        args.size.1,
+        model,
+        &Seeding::default(),
+        args.seed,
+    )?;
     let bar = progress::bar(args.quiet, "steps");
     let mut go = || {
         sim.run(args.steps, &|done, total| {
@@ -102,14 +107,14 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n as usize)
             .build()
-            .map_err(|e| format!("cannot start {n} threads: {e}"))?
+            .map_err(|e| CliError::Limit(format!("cannot start {n} threads: {e}")))?
             .install(go),
         None => go(),
     }
     bar.finish_and_clear();
     let table = sim.table();
     let (w, h) = (table.width, table.height);
-    let exr = Format::from_path(&args.out).map_err(|e| e.to_string())? == Format::Exr;
+    let exr = Format::from_path(&args.out)? == Format::Exr;
     let (lo, hi) = table
         .v
         .iter()
@@ -142,5 +147,5 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             space: ColorSpace::Linear,
         },
     )
-    .map_err(|e| e.to_string())
+    .map_err(CliError::from)
 }

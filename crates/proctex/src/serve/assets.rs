@@ -1,5 +1,6 @@
-//! The page and its assets, embedded in the binary: built from `web/` by `npm run build`
-//! into `web/dist/` (committed, reproducible from `web/package-lock.json`). Nothing is
+//! The page and its assets, embedded in the binary: `web/src/index.html` and `app.css` as
+//! they are, and the script bundled from `web/src/` by `npm run build` into
+//! `web/dist/app.js` (committed, reproducible from `web/package-lock.json`). Nothing is
 //! fetched from anywhere else.
 
 use axum::extract::Path;
@@ -16,11 +17,11 @@ const FILES: &[(&str, &str, &[u8])] = &[
     (
         "app.css",
         "text/css; charset=utf-8",
-        include_bytes!("../../web/dist/app.css"),
+        include_bytes!("../../web/src/app.css"),
     ),
 ];
 
-const INDEX: &[u8] = include_bytes!("../../web/dist/index.html");
+const INDEX: &[u8] = include_bytes!("../../web/src/index.html");
 
 /// A strict policy: only this origin's scripts, styles and images; no framing.
 const CSP: &str =

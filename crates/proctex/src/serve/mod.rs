@@ -2,7 +2,7 @@
 //! on axum and tokio.
 //!
 //! The page (`web/`, built into `web/dist/` and embedded in the binary) and the API are
-//! described in the README. Every request body is a graph document treated as hostile:
+//! described in `docs/playground.md`. Every request body is a graph document treated as hostile:
 //!
 //! - the body, the image size, the samples per pixel and the render time of one request are
 //!   bounded ([`Limits`]); over them the answer is a 4xx or 503 with a JSON message, before
