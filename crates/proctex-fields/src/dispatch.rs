@@ -1,9 +1,10 @@
 //! Run-time choice of the instruction set a block kernel is compiled for.
 //!
 //! Kernels are written once over the lane trait [`Real`](crate::lane::Real). The batch driver
-//! [`run_kernel`](crate::field::run_kernel) instantiates the same generic code three times: once for
-//! the baseline target, once inside a `#[target_feature(enable = "avx2,fma")]` function and
-//! once inside an AVX-512 one (`avx512f,avx512vl,avx512bw,avx512dq`), where the compiler turns
+//! [`run_kernel`](crate::field::run_kernel) instantiates the same generic code three times
+//! (the `Kernel::run_portable`, `run_avx2` and `run_avx512` loops): once for the baseline
+//! target, once inside a `#[target_feature(enable = "avx2,fma")]` function and once inside an
+//! AVX-512 one (`avx512f,avx512vl,avx512bw,avx512dq`), where the compiler turns
 //! the eight-lane array operations into 256-bit instructions; the AVX-512 one runs sixteen
 //! lanes ([`F32x16`](crate::lane::F32x16)) in 512-bit registers. The CPU is checked once
 //! (`is_x86_feature_detected!`) and the best compiled level is used ([`preferred`]).
