@@ -3,21 +3,11 @@
 mod common;
 use common::{assert_clean_failure, decode, files_in, proctex, stderr};
 
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 use std::time::Instant;
 
 fn proctex_stdin(args: &[&str], input: &[u8]) -> Output {
-    use std::io::Write;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_proctex"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run proctex");
-    // A command that fails before reading stdin closes the pipe; that is not a test error.
-    let _ = child.stdin.take().unwrap().write_all(input);
-    child.wait_with_output().unwrap()
+    common::proctex_with_stdin(args, input, None)
 }
 
 #[test]

@@ -2,11 +2,9 @@
 //! pictures is what the registry generates today.
 
 mod common;
-use common::{proctex, stderr};
+use common::{proctex, proctex_with_stdin, stderr};
 
-use std::io::Write;
 use std::path::Path;
-use std::process::{Command, Stdio};
 
 fn repo() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
@@ -36,8 +34,8 @@ fn every_node_types_example_renders() {
             proctex::graph::example::document(spec)
         );
         let out = dir.path().join(format!("{}.png", spec.name));
-        let mut child = Command::new(env!("CARGO_BIN_EXE_proctex"))
-            .args([
+        let r = proctex_with_stdin(
+            &[
                 "render",
                 "-",
                 "-o",
@@ -45,14 +43,10 @@ fn every_node_types_example_renders() {
                 "--size",
                 "16",
                 "-q",
-            ])
-            .current_dir(dir.path())
-            .stdin(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        child.stdin.take().unwrap().write_all(&o.stdout).unwrap();
-        let r = child.wait_with_output().unwrap();
+            ],
+            &o.stdout,
+            Some(dir.path()),
+        );
         assert!(r.status.success(), "{}: {}", spec.name, stderr(&r));
         assert!(out.is_file(), "{}", spec.name);
     }

@@ -1,11 +1,11 @@
 //! `proctex analyze`.
 
-use super::error::{CliError, CliResult};
 use std::path::{Path, PathBuf};
 
 use proctex::analyze::{analyze, load_image, render_grid, write_plot, Options};
 
 use super::input;
+use super::{CliError, CliResult};
 
 /// Arguments of `proctex analyze`.
 #[derive(Debug, clap::Args)]

@@ -1,11 +1,11 @@
 //! `proctex animate`.
 
-use super::error::{CliError, CliResult};
 use std::path::PathBuf;
 
 use proctex::animate::{animate, AnimateOptions};
 
 use super::{input, parse_size, progress};
+use super::{CliError, CliResult};
 
 /// Arguments of `proctex animate`. Frame k renders the output at time t = k / fps.
 #[derive(Debug, clap::Args)]

@@ -1,12 +1,12 @@
 //! `proctex bake`.
 
-use super::error::CliResult;
 use std::path::PathBuf;
 
 use proctex::bake::{bake_document, BakeOptions, HeightFormat, DEFAULT_STRENGTH};
 use proctex::gltf::PreviewMesh;
 use proctex::textures::normal_map::NormalMapConvention;
 
+use super::CliResult;
 use super::{input, progress};
 
 /// The normal-map convention, as spelled on the command line.

@@ -1,6 +1,5 @@
 //! `proctex caustics`: sunlight refracted by animated water onto a pool floor.
 
-use super::error::{CliError, CliResult};
 use std::path::PathBuf;
 
 use proctex::output::{check_size, check_target};
@@ -9,6 +8,7 @@ use proctex::tables::write::Depth;
 use proctex_render::caustics::{CausticsParams, CausticsView};
 
 use super::{parse_size, progress};
+use super::{CliError, CliResult};
 
 /// Arguments of `proctex caustics`.
 #[derive(Debug, clap::Args)]

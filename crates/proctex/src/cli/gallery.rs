@@ -1,6 +1,6 @@
 //! `proctex gallery`.
 
-use super::error::{CliError, CliResult};
+use super::{CliError, CliResult};
 use std::path::PathBuf;
 
 /// Arguments of `proctex gallery`.

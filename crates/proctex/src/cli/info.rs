@@ -1,10 +1,10 @@
 //! `proctex presets`, `show`, `validate` and `nodes`.
 
-use super::error::{CliError, CliResult};
 use proctex::graph::registry;
 use proctex::presets::{self, PRESETS};
 
 use super::input;
+use super::{CliError, CliResult};
 
 pub(crate) fn presets() {
     for p in PRESETS {

@@ -1,6 +1,5 @@
 //! Resolving a graph argument: `-` (stdin), a file, or a preset.
 
-use super::error::{CliError, CliResult};
 use std::io::Read;
 use std::path::Path;
 
@@ -8,6 +7,7 @@ use proctex::presets;
 use proctex::Document;
 
 use super::GraphArgs;
+use super::{CliError, CliResult};
 
 /// Loads and validates the graph named by `arg`, applying a seed override.
 pub(crate) fn load(arg: &str, seed: Option<u64>) -> CliResult<Document> {

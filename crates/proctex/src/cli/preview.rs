@@ -1,7 +1,6 @@
 //! `proctex preview`: a graph as the material of an object in the material-ball scene, or
 //! a scene file whose materials are graphs.
 
-use super::error::{CliError, CliResult};
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -17,6 +16,7 @@ use proctex::tables::write::Depth;
 use proctex_render::SurfaceShader;
 
 use super::{input, parse_depth, parse_size, progress};
+use super::{CliError, CliResult};
 
 /// Arguments of `proctex preview`.
 #[derive(Debug, clap::Args)]

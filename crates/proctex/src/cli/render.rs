@@ -1,6 +1,5 @@
 //! `proctex render`.
 
-use super::error::{CliError, CliResult};
 use std::path::PathBuf;
 
 use proctex::output::{
@@ -9,6 +8,7 @@ use proctex::output::{
 use proctex::tables::write::{Depth, Format};
 
 use super::{input, parse_depth, parse_size, progress, GraphArgs};
+use super::{CliError, CliResult};
 
 /// Arguments of `proctex render`.
 #[derive(Debug, clap::Args)]

@@ -1,6 +1,5 @@
 //! `proctex resample`.
 
-use super::error::{CliError, CliResult};
 use std::path::PathBuf;
 
 use proctex::output::check_target;
@@ -11,6 +10,7 @@ use proctex::tables::write::{write_image, Depth, WriteOptions};
 use proctex::tables::{Interpolation, Wrap, WrapMode};
 
 use super::{parse_depth, parse_size};
+use super::{CliError, CliResult};
 
 /// The interpolation kernel, as spelled on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]

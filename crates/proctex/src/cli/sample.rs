@@ -1,9 +1,9 @@
 //! `proctex sample`: values at points read from stdin.
 
-use super::error::{CliError, CliResult};
 use std::io::{BufRead, BufWriter, Write};
 
 use super::{input, GraphArgs};
+use super::{CliError, CliResult};
 
 pub(crate) fn run(args: &GraphArgs) -> CliResult<()> {
     let (graph, name) = input::compile(args)?;

@@ -1,9 +1,9 @@
 //! `proctex serve`.
 
-use super::error::{CliError, CliResult};
 use std::net::{IpAddr, Ipv4Addr, SocketAddr};
 use std::path::PathBuf;
 
+use super::{CliError, CliResult};
 use proctex::serve::{run as serve, Config, Limits};
 
 /// Arguments of `proctex serve`.

@@ -4,7 +4,6 @@
 //! grey = (v − min v) / (max v − min v) (0 for a constant grid). EXR holds the raw v.
 //! Image rows are top row first: the simulation's last row is at the top.
 
-use super::error::{CliError, CliResult};
 use std::path::PathBuf;
 
 use proctex::output::check_target;
@@ -13,6 +12,7 @@ use proctex::tables::write::{write_image, Depth, Format, RasterRef, WriteOptions
 use proctex::textures::reaction_diffusion::{GrayScott, GrayScottPreset, Seeding, Simulation};
 
 use super::progress;
+use super::{CliError, CliResult};
 
 /// Arguments of `proctex simulate`.
 #[derive(Debug, clap::Args)]

@@ -13,6 +13,25 @@ pub fn proctex(args: &[&str]) -> Output {
         .expect("run proctex")
 }
 
+/// Runs the `proctex` binary with `args` in the folder `dir` (`None`: the test's own), with
+/// `input` on its stdin.
+pub fn proctex_with_stdin(args: &[&str], input: &[u8], dir: Option<&Path>) -> Output {
+    use std::io::Write;
+    use std::process::Stdio;
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_proctex"));
+    cmd.args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    if let Some(d) = dir {
+        cmd.current_dir(d);
+    }
+    let mut child = cmd.spawn().expect("run proctex");
+    // A command that fails before reading stdin closes the pipe; that is not a test error.
+    let _ = child.stdin.take().unwrap().write_all(input);
+    child.wait_with_output().unwrap()
+}
+
 /// The command's stdout as text.
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
