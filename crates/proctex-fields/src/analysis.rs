@@ -124,6 +124,17 @@ pub fn stats(data: &[f32]) -> Result<Stats, AnalysisError> {
     })
 }
 
+/// Pearson's χ² statistic of bin counts against the uniform distribution,
+/// `χ² = Σᵢ (cᵢ − e)² / e` with `e` the mean count (Pearson 1900; with `k` bins and
+/// independent uniform samples it follows the χ² distribution with `k − 1` degrees of
+/// freedom). Empty input gives NaN.
+#[must_use]
+pub fn chi2_uniform(counts: &[u32]) -> f64 {
+    let n: f64 = counts.iter().map(|&c| f64::from(c)).sum();
+    let e = n / counts.len() as f64;
+    counts.iter().map(|&c| (f64::from(c) - e).powi(2) / e).sum()
+}
+
 /// A histogram of equal bins over `[lo, hi)`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Histogram {

@@ -179,15 +179,6 @@ impl SplitMix {
     }
 }
 
-/// Pearson's χ² statistic of bin counts against the uniform distribution,
-/// `Σ (cᵢ − e)² / e` with `e` the mean count (for the hash tests here and in `worley`).
-#[cfg(test)]
-pub(crate) fn chi2(counts: &[u32]) -> f64 {
-    let n: u32 = counts.iter().sum();
-    let e = f64::from(n) / counts.len() as f64;
-    counts.iter().map(|&c| (f64::from(c) - e).powi(2) / e).sum()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -250,9 +241,17 @@ mod tests {
                     }
                 }
             }
-            assert!(chi2(&single) < 50.0, "seed {seed}: {}", chi2(&single));
+            assert!(
+                crate::analysis::chi2_uniform(&single) < 50.0,
+                "seed {seed}: {}",
+                crate::analysis::chi2_uniform(&single)
+            );
             for (k, p) in pairs.iter().enumerate() {
-                assert!(chi2(p) < 390.0, "seed {seed}, pairs {k}: {}", chi2(p));
+                assert!(
+                    crate::analysis::chi2_uniform(p) < 390.0,
+                    "seed {seed}, pairs {k}: {}",
+                    crate::analysis::chi2_uniform(p)
+                );
             }
         }
     }

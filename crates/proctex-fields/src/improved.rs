@@ -554,28 +554,60 @@ impl Kernel for ImprovedPerlin {
 impl ImprovedPerlin {
     /// [`Kernel::specialised`] for one hash form and periodicity: the dimension.
     fn by_dims<V: KernelVisitor, const HASHED: bool, const PER: bool>(&self, v: V) -> V::Output {
-        match self.dims {
-            1 => v.visit(&Spec::<1, HASHED, PER>(self)),
-            2 => v.visit(&Spec::<2, HASHED, PER>(self)),
-            3 => v.visit(&Spec::<3, HASHED, PER>(self)),
-            _ => v.visit(&Spec::<4, HASHED, PER>(self)),
+        if HASHED {
+            match self.dims {
+                1 => v.visit(&hashed::Spec::<1, PER>(self)),
+                2 => v.visit(&hashed::Spec::<2, PER>(self)),
+                3 => v.visit(&hashed::Spec::<3, PER>(self)),
+                _ => v.visit(&hashed::Spec::<4, PER>(self)),
+            }
+        } else {
+            match self.dims {
+                1 => v.visit(&permuted::Spec::<1, PER>(self)),
+                2 => v.visit(&permuted::Spec::<2, PER>(self)),
+                3 => v.visit(&permuted::Spec::<3, PER>(self)),
+                _ => v.visit(&permuted::Spec::<4, PER>(self)),
+            }
         }
     }
 }
 
-/// The value kernel of one dimension, hash form and periodicity
-/// ([`ImprovedPerlin::eval_core`]).
-struct Spec<'a, const D: usize, const HASHED: bool, const PER: bool>(&'a ImprovedPerlin);
+/// The value kernels of one hash form, in a module of their own for the compiler's sake: an
+/// instance of a trait method is compiled in the codegen unit of its `Self` type's module
+/// ([`Kernel::run_portable`]), so the two forms are optimised in two units, in parallel.
+macro_rules! value_kernels {
+    ($(#[$doc:meta])* $module:ident, hashed $hashed:literal) => {
+        $(#[$doc])*
+        mod $module {
+            use super::*;
 
-impl<const D: usize, const HASHED: bool, const PER: bool> Kernel for Spec<'_, D, HASHED, PER> {
-    #[inline(always)]
-    fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
-        let s = R::splat(self.0.frequency);
-        let mut q = [R::zero(); D];
-        axes!(a < D, q[a] = p[a] * s);
-        self.0.eval_core::<R, D, false, HASHED, PER>(q).0
-    }
+            /// The value kernel of one dimension and periodicity
+            /// ([`ImprovedPerlin::eval_core`]).
+            pub(super) struct Spec<'a, const D: usize, const PER: bool>(
+                pub(super) &'a ImprovedPerlin,
+            );
+
+            impl<const D: usize, const PER: bool> Kernel for Spec<'_, D, PER> {
+                #[inline(always)]
+                fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
+                    let s = R::splat(self.0.frequency);
+                    let mut q = [R::zero(); D];
+                    axes!(a < D, q[a] = p[a] * s);
+                    self.0.eval_core::<R, D, false, $hashed, PER>(q).0
+                }
+            }
+        }
+    };
 }
+
+value_kernels!(
+    /// The hashed form's kernels.
+    hashed, hashed true
+);
+value_kernels!(
+    /// The permutation-table forms' kernels.
+    permuted, hashed false
+);
 
 impl GradientKernel for ImprovedPerlin {
     gradient_compiled_here!();
