@@ -1,10 +1,4 @@
-//! TOML document text → parse → validate → compile → evaluate.
+//! TOML document text → parse → validate → compile → evaluate. The body is [`proctex_fuzz::graph_toml`].
 #![no_main]
 
-use libfuzzer_sys::fuzz_target;
-
-fuzz_target!(|data: &[u8]| {
-    if let Ok(text) = std::str::from_utf8(data) {
-        proctex_fuzz::graph(text, proctex_fuzz::Format::Toml);
-    }
-});
+libfuzzer_sys::fuzz_target!(|data: &[u8]| proctex_fuzz::graph_toml(data));

@@ -1,17 +1,4 @@
-//! OBJ text → `parse_obj`.
+//! OBJ text → `parse_obj`. The body is [`proctex_fuzz::obj`].
 #![no_main]
 
-use libfuzzer_sys::fuzz_target;
-
-fuzz_target!(|data: &[u8]| {
-    if let Ok(text) = std::str::from_utf8(data) {
-        match proctex_render::obj::parse_obj(text) {
-            Ok(mesh) => {
-                let _ = mesh.triangle_count();
-            }
-            Err(e) => {
-                let _ = e.to_string();
-            }
-        }
-    }
-});
+libfuzzer_sys::fuzz_target!(|data: &[u8]| proctex_fuzz::obj(data));

@@ -1,7 +1,124 @@
-//! Shared helpers of the proctex fuzz targets.
+//! The bodies of the proctex fuzz targets, one function per target taking the raw input.
+//!
+//! Each `fuzz_targets/*.rs` is one line that hands libFuzzer's input to its function here;
+//! the main test suite replays the committed corpus through the same functions
+//! ([`TARGETS`]), so the code a fuzzer runs is the code the tests run.
+
+use std::path::Path;
+use std::sync::OnceLock;
 
 use proctex_graph::error::Source;
 use proctex_graph::{document, source, Budget, CompileOptions, Document, FileAccess, Graph};
+use proctex_tables::color_space::ColorSpace;
+use proctex_tables::load::{load_table_from_memory, LoadOptions};
+
+/// A target's body: it runs one input.
+pub type Body = fn(&[u8]);
+
+/// Every target: its name (the folder of its corpus) and its body.
+pub const TARGETS: [(&str, Body); 6] = [
+    ("graph_toml", graph_toml),
+    ("graph_json", graph_json),
+    ("table_image", table_image),
+    ("obj", obj),
+    ("scene", scene),
+    ("sample_line", sample_line),
+];
+
+/// TOML document text → parse → validate → compile → evaluate.
+pub fn graph_toml(data: &[u8]) {
+    if let Ok(text) = std::str::from_utf8(data) {
+        graph(text, Format::Toml);
+    }
+}
+
+/// JSON document text → parse → validate → compile → evaluate; the sniffing entry point
+/// must not panic on it either.
+pub fn graph_json(data: &[u8]) {
+    if let Ok(text) = std::str::from_utf8(data) {
+        graph(text, Format::Json);
+        let _ = proctex_graph::load(text, None);
+    }
+}
+
+/// Image bytes → `load_table_from_memory` → a few samples. The first byte picks the
+/// colour-space option; the rest is the file.
+pub fn table_image(data: &[u8]) {
+    let (opt, bytes) = match data.split_first() {
+        Some((b, rest)) => (*b, rest),
+        None => (0, data),
+    };
+    let color_space = match opt % 3 {
+        0 => None,
+        1 => Some(ColorSpace::Srgb),
+        _ => Some(ColorSpace::Linear),
+    };
+    match load_table_from_memory(bytes, LoadOptions { color_space }) {
+        Ok(table) => sample_table(&table),
+        Err(e) => {
+            let _ = e.to_string();
+        }
+    }
+}
+
+/// OBJ text → `parse_obj`.
+pub fn obj(data: &[u8]) {
+    if let Ok(text) = std::str::from_utf8(data) {
+        match proctex_render::obj::parse_obj(text) {
+            Ok(mesh) => {
+                let _ = mesh.triangle_count();
+            }
+            Err(e) => {
+                let _ = e.to_string();
+            }
+        }
+    }
+}
+
+/// Scene-file text → `parse_scene` (mesh paths resolve under a folder that does not exist).
+pub fn scene(data: &[u8]) {
+    if let Ok(text) = std::str::from_utf8(data) {
+        if let Err(e) = proctex_render::scene_file::parse_scene(
+            text,
+            Path::new("/nonexistent/proctex-fuzz"),
+            &|_| None,
+        ) {
+            let _ = e.to_string();
+        }
+    }
+}
+
+/// The compiled `marble` preset, built once.
+fn marble() -> &'static proctex_graph::program::Program {
+    static GRAPH: OnceLock<Graph> = OnceLock::new();
+    let graph = GRAPH.get_or_init(|| {
+        let marble = proctex::presets::PRESETS
+            .iter()
+            .find(|p| p.name == "marble")
+            .expect("the marble preset");
+        let doc = proctex_graph::load(marble.text, Some("marble")).expect("marble loads");
+        Graph::compile(&doc).expect("marble compiles")
+    });
+    &graph.output(None).expect("an output").program
+}
+
+/// Lines of `proctex sample` stdin → `parse_point_line` → the compiled `marble` preset, line
+/// by line as the CLI reads them (`BufRead::lines`).
+pub fn sample_line(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    for line in text.lines() {
+        match proctex::sample::parse_point_line(line) {
+            Ok(Some(p)) => {
+                let v = marble().eval_point(p);
+                assert_eq!(v.len(), marble().channels());
+            }
+            Ok(None) => assert!(line.trim().is_empty()),
+            Err(e) => assert!(e.starts_with("expected 2 to 4 numbers"), "{e}"),
+        }
+    }
+}
 
 /// Points every compiled output is evaluated at: the origin, negative, huge, tiny and
 /// mixed coordinates (all finite).
