@@ -13,7 +13,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use crate::color_space::{linear_to_srgb, ColorSpace};
+use crate::color_space::{linear_to_srgb, linear_to_srgb8, ColorSpace};
 
 /// Bit depth of an integer image format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -239,6 +239,10 @@ fn check(r: &RasterRef<'_>) -> Result<(), WriteError> {
 /// (not alpha) as sRGB when `space` is [`ColorSpace::Srgb`]. Rounds to nearest.
 #[must_use]
 pub fn quantize(v: f32, space: ColorSpace, is_alpha: bool, max: u32) -> u32 {
+    if space == ColorSpace::Srgb && !is_alpha && max == 255 {
+        // The same code from a table (the formula below, without a `powf`).
+        return u32::from(linear_to_srgb8(v));
+    }
     let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
     let e = if space == ColorSpace::Srgb && !is_alpha {
         linear_to_srgb(v)
