@@ -127,7 +127,7 @@ pub fn stats(data: &[f32]) -> Result<Stats, AnalysisError> {
 /// Pearson's χ² statistic of bin counts against the uniform distribution,
 /// `χ² = Σᵢ (cᵢ − e)² / e` with `e` the mean count (Pearson 1900; with `k` bins and
 /// independent uniform samples it follows the χ² distribution with `k − 1` degrees of
-/// freedom). Empty input gives NaN.
+/// freedom). No bins give 0; bins that are all empty give NaN.
 #[must_use]
 pub fn chi2_uniform(counts: &[u32]) -> f64 {
     let n: f64 = counts.iter().map(|&c| f64::from(c)).sum();

@@ -182,6 +182,7 @@ impl SplitMix {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::chi2_uniform as chi2;
     use crate::lane::{U32x8, WIDTH};
 
     #[test]
@@ -241,17 +242,9 @@ mod tests {
                     }
                 }
             }
-            assert!(
-                crate::analysis::chi2_uniform(&single) < 50.0,
-                "seed {seed}: {}",
-                crate::analysis::chi2_uniform(&single)
-            );
+            assert!(chi2(&single) < 50.0, "seed {seed}: {}", chi2(&single));
             for (k, p) in pairs.iter().enumerate() {
-                assert!(
-                    crate::analysis::chi2_uniform(p) < 390.0,
-                    "seed {seed}, pairs {k}: {}",
-                    crate::analysis::chi2_uniform(p)
-                );
+                assert!(chi2(p) < 390.0, "seed {seed}, pairs {k}: {}", chi2(p));
             }
         }
     }

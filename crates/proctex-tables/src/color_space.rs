@@ -111,6 +111,7 @@ pub enum ColorSpace {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
 
     /// Every `f32` around each step (±4096 bit patterns), a dense sweep of [0, 1], and the
     /// special values give the direct formula's code.
@@ -161,7 +162,6 @@ mod tests {
             assert_eq!(linear_to_srgb8(c), srgb8_direct(c), "{c:e}");
         }
     }
-    use super::*;
 
     #[test]
     fn round_trip_and_reference_points() {
