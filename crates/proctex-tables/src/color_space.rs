@@ -47,9 +47,9 @@ pub fn linear_to_srgb8(c: f32) -> u8 {
     code
 }
 
-/// The direct 8-bit code (`linear_to_srgb8`'s definition).
+/// The direct 8-bit code (`linear_to_srgb8`'s definition; `linear_to_srgb` clamps and maps
+/// NaN to 0).
 fn srgb8_direct(c: f32) -> u8 {
-    let c = if c.is_nan() { 0.0 } else { c.clamp(0.0, 1.0) };
     (linear_to_srgb(c) * 255.0 + 0.5) as u8
 }
 
