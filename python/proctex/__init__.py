@@ -150,9 +150,7 @@ class Graph:
             raise ValueError(f"points must have shape (N, 2..4), not {pts.shape}")
         n = pts.shape[0]
         cols = [np.ascontiguousarray(pts[:, k], dtype=np.float32) for k in range(pts.shape[1])]
-        zero = np.zeros(n, dtype=np.float32)
-        while len(cols) < 4:
-            cols.append(zero)
+        cols += [None] * (4 - len(cols))
         c = self.channels(output)
         out = np.empty(n * c, dtype=np.float32)
         self._g._eval(cols[0], cols[1], cols[2], cols[3], out, output, _threads(threads))
@@ -189,31 +187,49 @@ def bake(graph: Graph, folder, size: int = 512, tileable: bool = True, threads: 
 
 # ---------------------------------------------------------------------------------------
 # The noise kernels as array functions: each is a one-node graph, compiled once per set of
-# parameters, so `perlin(...)` equals `Graph.sample` of the same node bit for bit.
+# parameters (the cache is keyed by the parameters themselves, so a repeated call costs a
+# dictionary lookup), so `perlin(...)` equals `Graph.sample` of the same node bit for bit.
 
 
-@lru_cache(maxsize=256)
-def _kernel(node: str, seed: int) -> _Graph:
+def _graph_of(node: str, seed: int) -> _Graph:
     doc = f'format = "proctex/1"\nseed = {seed}\n\n[nodes.n]\n{node}\n\n[outputs.v]\nnode = "n"\n'
     return _Graph.from_toml(doc, "<kernel>")
 
 
+_F32 = np.dtype(np.float32)
+
+
+_SCALARS = (float, int)
+
+
 def _evaluate(kernel: _Graph, coords: Sequence, out, threads) -> np.ndarray:
+    """Evaluates the one-node graph `kernel` at the broadcast coordinates (None: 0)."""
+    if out is None and all(c is None or type(c) in _SCALARS for c in coords):
+        # Python numbers: one point, no arrays (a float32 scalar, as numpy would give).
+        return _F32.type(kernel._eval_point(*coords))
     arrays = []
     for c in coords:
-        a = c if isinstance(c, np.ndarray) else np.asarray(c)
+        if c is None:
+            arrays.append(None)
+            continue
+        a = c if type(c) is np.ndarray else np.asarray(c)
         if a.dtype.kind not in "fiu":
             raise TypeError(f"coordinates must be numbers, not {a.dtype}")
         arrays.append(a)
-    shape = arrays[0].shape
-    if any(a.shape != shape for a in arrays):
-        arrays = np.broadcast_arrays(*arrays)
-        shape = arrays[0].shape
+    given = [a for a in arrays if a is not None]
+    shape = given[0].shape
+    if any(a.shape != shape for a in given):
+        given = np.broadcast_arrays(*given)
+        shape = given[0].shape
+        it = iter(given)
+        arrays = [None if a is None else next(it) for a in arrays]
     n = prod(shape)
-    flat = [np.ascontiguousarray(a, dtype=np.float32).reshape(n) for a in arrays]
-    if len(flat) < 4:
-        zero = np.zeros(n, dtype=np.float32)
-        flat.extend([zero] * (4 - len(flat)))
+    flat = [
+        None if a is None
+        else (a if a.dtype == _F32 and a.flags.c_contiguous else np.ascontiguousarray(a, dtype=np.float32)).reshape(n)
+        for a in arrays
+    ]
+    flat += [None] * (4 - len(flat))
     if out is None:
         result = np.empty(shape, dtype=np.float32)
     else:
@@ -224,16 +240,13 @@ def _evaluate(kernel: _Graph, coords: Sequence, out, threads) -> np.ndarray:
         if not out.flags.c_contiguous:
             raise ValueError("out must be C-contiguous")
         result = out
-    kernel._eval(flat[0], flat[1], flat[2], flat[3], result.reshape(n), None, _threads(threads))
+    kernel._eval(flat[0], flat[1], flat[2], flat[3], result.reshape(n), None,
+                 None if threads is None else _threads(threads))
     return result
 
 
 def _dims(z, t=None):
     return 2 if z is None else (3 if t is None else 4)
-
-
-def _coords(x, y, z, t=None):
-    return [x, y] + ([] if z is None else [z]) + ([] if t is None else [t])
 
 
 def _num(v, name):
@@ -243,34 +256,67 @@ def _num(v, name):
     return repr(v) if "." in repr(v) or "e" in repr(v) else repr(v) + ".0"
 
 
+@lru_cache(maxsize=256)
+def _perlin(seed, frequency, dims, variant):
+    node = f'type = "perlin"\nfrequency = {_num(frequency, "frequency")}\ndimensions = {dims}\nvariant = "{variant}"'
+    return _graph_of(node, int(seed))
+
+
+@lru_cache(maxsize=256)
+def _simplex(seed, frequency, dims):
+    node = f'type = "simplex"\nfrequency = {_num(frequency, "frequency")}\ndimensions = {dims}'
+    return _graph_of(node, int(seed))
+
+
+@lru_cache(maxsize=256)
+def _value(seed, frequency, dims):
+    node = f'type = "value"\nfrequency = {_num(frequency, "frequency")}\ndimensions = {dims}'
+    return _graph_of(node, int(seed))
+
+
+@lru_cache(maxsize=256)
+def _worley(seed, frequency, dims, output, metric):
+    node = (
+        f'type = "worley"\nfrequency = {_num(frequency, "frequency")}\ndimensions = {dims}\n'
+        f'output = "{output}"\nmetric = "{metric}"'
+    )
+    return _graph_of(node, int(seed))
+
+
+@lru_cache(maxsize=256)
+def _fbm(seed, frequency, dims, octaves, lacunarity, gain, source, kind):
+    src = f'{{ type = "{source}", dimensions = {dims}'
+    src += ', variant = "improved" }' if source == "perlin" else " }"
+    node = (
+        f'type = "fractal"\nkind = "{kind}"\noctaves = {int(octaves)}\n'
+        f'lacunarity = {_num(lacunarity, "lacunarity")}\ngain = {_num(gain, "gain")}\n'
+        f'frequency = {_num(frequency, "frequency")}\nsource = {src}'
+    )
+    return _graph_of(node, int(seed))
+
+
 def perlin(x, y, z=None, *, seed: int = 0, frequency: float = 1.0, variant: str = "improved", out=None, threads=None):
     """Perlin gradient noise at (x, y[, z]) — ``variant`` "improved" (Perlin 2002) or
     "seed" (1985). Arrays broadcast like numpy ufuncs; float32 result (written into
     ``out`` when given)."""
-    node = f'type = "perlin"\nfrequency = {_num(frequency, "frequency")}\ndimensions = {_dims(z)}\nvariant = "{variant}"'
-    return _evaluate(_kernel(node, int(seed)), _coords(x, y, z), out, threads)
+    k = _perlin(seed, frequency, 2 if z is None else 3, variant)
+    return _evaluate(k, (x, y, z), out, threads)
 
 
 def simplex(x, y, z=None, t=None, *, seed: int = 0, frequency: float = 1.0, out=None, threads=None):
     """Simplex noise at (x, y[, z[, t]]) (2D to 4D)."""
-    node = f'type = "simplex"\nfrequency = {_num(frequency, "frequency")}\ndimensions = {_dims(z, t)}'
-    return _evaluate(_kernel(node, int(seed)), _coords(x, y, z, t), out, threads)
+    return _evaluate(_simplex(seed, frequency, _dims(z, t)), (x, y, z, t), out, threads)
 
 
 def value(x, y, z=None, *, seed: int = 0, frequency: float = 1.0, out=None, threads=None):
     """Value noise at (x, y[, z])."""
-    node = f'type = "value"\nfrequency = {_num(frequency, "frequency")}\ndimensions = {_dims(z)}'
-    return _evaluate(_kernel(node, int(seed)), _coords(x, y, z), out, threads)
+    return _evaluate(_value(seed, frequency, _dims(z)), (x, y, z), out, threads)
 
 
 def worley(x, y, z=None, *, seed: int = 0, frequency: float = 1.0, output: str = "f1", metric: str = "euclidean", out=None, threads=None):
     """Worley cellular noise at (x, y[, z]): ``output`` "f1", "f2", "f2_minus_f1" or
     "cell" (Worley 1996)."""
-    node = (
-        f'type = "worley"\nfrequency = {_num(frequency, "frequency")}\ndimensions = {_dims(z)}\n'
-        f'output = "{output}"\nmetric = "{metric}"'
-    )
-    return _evaluate(_kernel(node, int(seed)), _coords(x, y, z), out, threads)
+    return _evaluate(_worley(seed, frequency, _dims(z), output, metric), (x, y, z), out, threads)
 
 
 def fbm(
@@ -290,14 +336,8 @@ def fbm(
 ):
     """A fractal sum (``kind`` "fbm" or "turbulence") of ``octaves`` octaves of a
     ``source`` noise ("perlin", "simplex" or "value")."""
-    src = f'{{ type = "{source}", dimensions = {_dims(z)}'
-    src += ', variant = "improved" }' if source == "perlin" else " }"
-    node = (
-        f'type = "fractal"\nkind = "{kind}"\noctaves = {int(octaves)}\n'
-        f'lacunarity = {_num(lacunarity, "lacunarity")}\ngain = {_num(gain, "gain")}\n'
-        f'frequency = {_num(frequency, "frequency")}\nsource = {src}'
-    )
-    return _evaluate(_kernel(node, int(seed)), _coords(x, y, z), out, threads)
+    k = _fbm(seed, frequency, _dims(z), octaves, lacunarity, gain, source, kind)
+    return _evaluate(k, (x, y, z), out, threads)
 
 
 def simulate_rd(size: int = 256, *, model: str = "gray_scott", preset: Optional[str] = None, steps: int = 5000, seed: int = 0, threads=None) -> np.ndarray:
@@ -306,5 +346,5 @@ def simulate_rd(size: int = 256, *, model: str = "gray_scott", preset: Optional[
     texel centres."""
     extra = f'\npreset = "{preset}"' if preset else ""
     node = f'type = "reaction_diffusion"\nmodel = "{model}"\nsize = {int(size)}\nsteps = {int(steps)}{extra}'
-    g = Graph(_kernel(node, int(seed)))
+    g = Graph(_graph_of(node, int(seed)))
     return g.render(int(size), int(size), threads=threads)

@@ -39,12 +39,13 @@ class Graph:
         threads: Optional[int] = None,
         rect: Optional[Tuple[int, int, int, int]] = None,
     ) -> Tuple[npt.NDArray[np.float32], int]: ...
+    def _eval_point(self, x: float, y: float, z: Optional[float] = None, t: Optional[float] = None) -> float: ...
     def _eval(
         self,
         x: npt.NDArray[np.float32],
         y: npt.NDArray[np.float32],
-        z: npt.NDArray[np.float32],
-        t: npt.NDArray[np.float32],
+        z: Optional[npt.NDArray[np.float32]],
+        t: Optional[npt.NDArray[np.float32]],
         out: npt.NDArray[np.float32],
         output: Optional[str] = None,
         threads: Optional[int] = None,

@@ -9,6 +9,12 @@ The graph travels to the workers as its document text; each chunk is rendered wi
 ``Graph.render_chunk``, so the assembled array equals ``graph.render`` bit for bit, on any
 scheduler (threads, a ``distributed.LocalCluster`` of processes, dask-jobqueue, Kubernetes).
 A worker holds one chunk at a time: memory follows the chunk size, not the texture size.
+
+``pyramid`` adds the coarser levels of a tile pyramid (each a 2 x 2 box mean of the one
+below) and ``to_ome_zarr`` writes them as one OME-Zarr 0.5 image (Zarr v3 group, arrays
+``0``, ``1``, ... and ``multiscales`` metadata) that napari or a web viewer zooms:
+
+>>> proctex.dask.to_ome_zarr(g, "marble.ome.zarr", shape=(100000, 100000), chunks=(1024, 1024))
 """
 
 from __future__ import annotations
@@ -20,7 +26,7 @@ import numpy as np
 
 from . import Graph
 
-__all__ = ["render"]
+__all__ = ["render", "pyramid", "to_ome_zarr"]
 
 
 @lru_cache(maxsize=8)
@@ -87,3 +93,120 @@ def _token(*parts) -> str:
     from dask.base import tokenize
 
     return tokenize(*parts)
+
+
+def _halve(block: np.ndarray) -> np.ndarray:
+    """The 2 x 2 box mean over the first two axes; an odd last row or column is averaged
+    with itself (edge padding), so a level has ``ceil(n / 2)`` pixels per side."""
+    h, w = block.shape[:2]
+    if h % 2 or w % 2:
+        pad = [(0, h % 2), (0, w % 2)] + [(0, 0)] * (block.ndim - 2)
+        block = np.pad(block, pad, mode="edge")
+    a, b = block[0::2, 0::2], block[0::2, 1::2]
+    c, d = block[1::2, 0::2], block[1::2, 1::2]
+    return (((a + b) + c) + d) * np.float32(0.25)
+
+
+def pyramid(
+    graph: Graph,
+    shape: Tuple[int, int],
+    chunks: Tuple[int, int] = (4096, 4096),
+    levels: Optional[int] = None,
+    **render_args,
+) -> list:
+    """The levels of a tile pyramid of ``render(graph, shape, chunks, **render_args)``: level
+    0 is the render, level k + 1 the 2 x 2 box mean of level k (``ceil`` of half the size per
+    side; the same float32 operations on every scheduler, so the same bits), every level in
+    chunks of ``chunks``. ``levels`` defaults to as many as it takes for the coarsest level
+    to fit in one chunk. Lazy ``dask.array.Array`` objects; computing them together renders
+    each level-0 chunk once."""
+    ch, cw = (int(v) for v in chunks)
+    height, width = (int(v) for v in shape)
+    if levels is None:
+        levels = 1
+        h, w = height, width
+        while h > ch or w > cw:
+            h, w = (h + 1) // 2, (w + 1) // 2
+            levels += 1
+    levels = int(levels)
+    if levels < 1:
+        raise ValueError(f"levels must be at least 1, not {levels}")
+    out = [render(graph, shape, chunks, **render_args)]
+    for _ in range(levels - 1):
+        prev = out[-1]
+        h, w = prev.shape[:2]
+        # Blocks of twice the chunk size, aligned with even pixel indices: each becomes one
+        # chunk of the level above.
+        two = (2 * ch, 2 * cw) + prev.chunksize[2:]
+        src = prev.rechunk(two)
+        rows = _splits((h + 1) // 2, ch)
+        cols = _splits((w + 1) // 2, cw)
+        spec = (rows, cols) + tuple((n,) for n in prev.shape[2:])
+        out.append(src.map_blocks(_halve, chunks=spec, dtype=np.float32))
+    return out
+
+
+def to_ome_zarr(
+    graph: Graph,
+    path,
+    shape: Tuple[int, int],
+    chunks: Tuple[int, int] = (1024, 1024),
+    levels: Optional[int] = None,
+    *,
+    output: Optional[str] = None,
+    region=(0.0, 0.0, 1.0, 1.0),
+    **render_args,
+) -> list:
+    """Renders the pyramid of ``graph`` (see ``pyramid``) into a new OME-Zarr 0.5 image at
+    ``path``: a Zarr v3 group holding the arrays ``0`` (full size) to ``levels - 1``, axes
+    (y, x) for a scalar output and (c, y, x) for a colour (OME-Zarr puts channels before
+    space), and ``multiscales`` metadata whose scale and translation place every level's
+    pixel centres in texture units from the region's top-left corner (x to the right, y
+    down the rows, as the arrays store them), so the levels line up in a viewer. The
+    document, output and region are in the group's ``proctex`` attributes. Runs on the
+    current Dask scheduler; returns the level shapes."""
+    import dask.array as da
+    import zarr
+
+    levels_ = pyramid(graph, shape, chunks, levels, output=output, region=region, **render_args)
+    x0, y0, x1, y1 = (float(v) for v in region)
+    height, width = (int(v) for v in shape)
+    px, py = (x1 - x0) / width, (y1 - y0) / height
+    colour = levels_[0].ndim == 3
+    axes = [{"name": "y", "type": "space"}, {"name": "x", "type": "space"}]
+    if colour:
+        axes.insert(0, {"name": "c", "type": "channel"})
+    datasets = []
+    for k in range(len(levels_)):
+        f = float(2**k)
+        # Level-k pixel (i, j) averages the level-0 pixels 2^k i .. 2^k (i + 1) - 1 of each
+        # axis: its centre lies 2^k (i + 1/2) level-0 pixels from the edge.
+        scale = [abs(py) * f, abs(px) * f]
+        translate = [abs(py) * f / 2, abs(px) * f / 2]
+        if colour:
+            scale, translate = [1.0] + scale, [0.0] + translate
+        datasets.append({
+            "path": str(k),
+            "coordinateTransformations": [
+                {"type": "scale", "scale": scale},
+                {"type": "translation", "translation": translate},
+            ],
+        })
+    name = output or graph.outputs[0]
+    root = zarr.open_group(str(path), mode="w-", zarr_format=3)
+    root.attrs["ome"] = {
+        "version": "0.5",
+        "multiscales": [{"name": name, "axes": axes, "datasets": datasets}],
+    }
+    root.attrs["proctex"] = {"document": graph.toml, "output": name, "region": [x0, y0, x1, y1]}
+    sources, targets = [], []
+    for k, lv in enumerate(levels_):
+        arr = lv.transpose(2, 0, 1) if colour else lv
+        cs = (arr.shape[0],) + tuple(int(v) for v in chunks) if colour else tuple(int(v) for v in chunks)
+        cs = tuple(min(c, n) for c, n in zip(cs, arr.shape))
+        target = root.create_array(str(k), shape=arr.shape, chunks=cs, dtype="float32",
+                                   fill_value=float("nan"), dimension_names=[a["name"] for a in axes])
+        sources.append(arr.rechunk(cs))
+        targets.append(target)
+    da.store(sources, targets, lock=False)
+    return [tuple(a.shape) for a in sources]

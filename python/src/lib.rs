@@ -9,7 +9,7 @@
 #![allow(clippy::result_large_err)]
 
 use std::collections::HashMap;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex, OnceLock};
 
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::create_exception;
@@ -47,15 +47,31 @@ fn other_err(e: impl std::fmt::Display) -> PyErr {
     ProctexError::new_err(e.to_string())
 }
 
+/// Runs `f` on `threads` threads: the global rayon pool for `None`, a pool of that many
+/// threads otherwise (built once per count and kept, so a call does not pay for spawning).
 fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> PyResult<T> {
+    static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
     match threads {
         None => Ok(f()),
         Some(0) => Err(PyValueError::new_err("threads must be at least 1")),
         Some(n) => {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .map_err(other_err)?;
+            let pools = POOLS.get_or_init(|| Mutex::new(HashMap::new()));
+            let pool = {
+                let mut pools = pools.lock().map_err(other_err)?;
+                match pools.get(&n) {
+                    Some(p) => p.clone(),
+                    None => {
+                        let p = Arc::new(
+                            rayon::ThreadPoolBuilder::new()
+                                .num_threads(n)
+                                .build()
+                                .map_err(other_err)?,
+                        );
+                        pools.insert(n, p.clone());
+                        p
+                    }
+                }
+            };
             Ok(pool.install(f))
         }
     }
@@ -69,7 +85,7 @@ type CompileKey = (Option<u64>, bool);
 struct Graph {
     doc: Document,
     /// Compiled forms by (seed override, tileable).
-    compiled: Mutex<HashMap<CompileKey, std::sync::Arc<Compiled>>>,
+    compiled: Mutex<HashMap<CompileKey, Arc<Compiled>>>,
 }
 
 impl Graph {
@@ -88,7 +104,7 @@ impl Graph {
         py: Python<'_>,
         seed: Option<u64>,
         tileable: bool,
-    ) -> PyResult<std::sync::Arc<Compiled>> {
+    ) -> PyResult<Arc<Compiled>> {
         let key = (seed, tileable);
         if let Some(g) = self.compiled.lock().ok().and_then(|c| c.get(&key).cloned()) {
             return Ok(g);
@@ -101,7 +117,7 @@ impl Graph {
             tileable,
             ..CompileOptions::default()
         };
-        let g = std::sync::Arc::new(
+        let g = Arc::new(
             py.detach(|| Compiled::compile_with(&doc, &opts))
                 .map_err(|e| graph_err(py, &e))?,
         );
@@ -229,8 +245,8 @@ impl Graph {
         Ok((PyArray1::from_vec(py, raster.data), c))
     }
 
-    /// Evaluates `output` at points given as four equal-length float32 arrays into `out`
-    /// (`len · channels` float32, channels interleaved).
+    /// Evaluates `output` at points given as equal-length float32 arrays (`z` and `t` 0
+    /// where `None`) into `out` (`len · channels` float32, channels interleaved).
     #[pyo3(signature = (x, y, z, t, out, output=None, threads=None))]
     #[allow(clippy::too_many_arguments)]
     fn _eval(
@@ -238,8 +254,8 @@ impl Graph {
         py: Python<'_>,
         x: PyReadonlyArray1<'_, f32>,
         y: PyReadonlyArray1<'_, f32>,
-        z: PyReadonlyArray1<'_, f32>,
-        t: PyReadonlyArray1<'_, f32>,
+        z: Option<PyReadonlyArray1<'_, f32>>,
+        t: Option<PyReadonlyArray1<'_, f32>>,
         out: &Bound<'_, PyArray1<f32>>,
         output: Option<&str>,
         threads: Option<usize>,
@@ -248,6 +264,44 @@ impl Graph {
         let o = g.output(output).map_err(|e| graph_err(py, &e))?;
         eval_into(py, o, x, y, z, t, out, threads)
     }
+
+    /// The value of a scalar `output` at one point given as Python numbers (`int` or
+    /// `float`, converted to float32 as numpy converts them): the kernels' path for scalar
+    /// arguments, without arrays.
+    #[pyo3(signature = (x, y, z=None, t=None))]
+    fn _eval_point(
+        &self,
+        py: Python<'_>,
+        x: &Bound<'_, PyAny>,
+        y: &Bound<'_, PyAny>,
+        z: Option<&Bound<'_, PyAny>>,
+        t: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<f32> {
+        let g = self.compiled(py, None, false)?;
+        let o = g.output(None).map_err(|e| graph_err(py, &e))?;
+        if o.program.channels() != 1 {
+            return Err(PyValueError::new_err("_eval_point takes a scalar output"));
+        }
+        let p = [
+            number(x)?,
+            number(y)?,
+            z.map(number).transpose()?.unwrap_or(0.0),
+            t.map(number).transpose()?.unwrap_or(0.0),
+        ];
+        Ok(o.program.eval_point(p)[0])
+    }
+}
+
+/// A Python `int` or `float` as float32, rounded once as numpy's conversion rounds it
+/// (an `int` directly from its 64-bit value, a `float` from its double).
+fn number(v: &Bound<'_, PyAny>) -> PyResult<f32> {
+    if let Ok(f) = v.cast::<pyo3::types::PyFloat>() {
+        return Ok(f.value() as f32);
+    }
+    let i: i64 = v
+        .extract()
+        .map_err(|_| PyTypeError::new_err("coordinates must be numbers"))?;
+    Ok(i as f32)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -256,13 +310,14 @@ fn eval_into(
     o: &proctex::graph::CompiledOutput,
     x: PyReadonlyArray1<'_, f32>,
     y: PyReadonlyArray1<'_, f32>,
-    z: PyReadonlyArray1<'_, f32>,
-    t: PyReadonlyArray1<'_, f32>,
+    z: Option<PyReadonlyArray1<'_, f32>>,
+    t: Option<PyReadonlyArray1<'_, f32>>,
     out: &Bound<'_, PyArray1<f32>>,
     threads: Option<usize>,
 ) -> PyResult<()> {
     let n = x.len();
-    if y.len() != n || z.len() != n || t.len() != n {
+    let len = |a: &Option<PyReadonlyArray1<'_, f32>>| a.as_ref().map_or(n, |a| a.len());
+    if y.len() != n || len(&z) != n || len(&t) != n {
         return Err(PyValueError::new_err("x, y, z and t differ in length"));
     }
     let c = o.program.channels();
@@ -276,26 +331,52 @@ fn eval_into(
             n * c
         )));
     }
-    let (xs, ys, zs, ts) = (x.as_slice()?, y.as_slice()?, z.as_slice()?, t.as_slice()?);
+    const CHUNK: usize = 4096;
+    let zeros = vec![0.0f32; n.min(CHUNK)];
+    let xs = x.as_slice()?;
+    let ys = y.as_slice()?;
+    let zs = z.as_ref().map(|a| a.as_slice()).transpose()?;
+    let ts = t.as_ref().map(|a| a.as_slice()).transpose()?;
     let dst = out
         .as_slice_mut()
         .map_err(|_| PyTypeError::new_err("out must be a contiguous float32 array"))?;
-    const CHUNK: usize = 4096;
+    let zeros: &[f32] = &zeros;
+    // The points a..b, a missing coordinate 0.
+    fn part<'a>(s: Option<&'a [f32]>, zeros: &'a [f32], a: usize, b: usize) -> &'a [f32] {
+        s.map_or(&zeros[..b - a], |s| &s[a..b])
+    }
+    let points = |a: usize, b: usize| {
+        Points::new(
+            &xs[a..b],
+            &ys[a..b],
+            part(zs, zeros, a, b),
+            part(ts, zeros, a, b),
+        )
+    };
     if n <= CHUNK {
         // One block: evaluated here, without the thread pool's hand-off.
-        let p = Points::new(xs, ys, zs, ts);
-        o.program.eval_block(p, &mut o.program.scratch(), dst);
+        o.program
+            .eval_block(points(0, n), &mut o.program.scratch(), dst);
         return Ok(());
     }
     py.detach(|| {
+        if threads == Some(1) {
+            // One thread: this one, in order.
+            let mut scratch = o.program.scratch();
+            for (k, chunk) in dst.chunks_mut(CHUNK * c).enumerate() {
+                let a = k * CHUNK;
+                o.program
+                    .eval_block(points(a, a + chunk.len() / c), &mut scratch, chunk);
+            }
+            return Ok(());
+        }
         with_threads(threads, || {
             dst.par_chunks_mut(CHUNK * c).enumerate().for_each_init(
                 || o.program.scratch(),
                 |scratch, (k, chunk)| {
                     let a = k * CHUNK;
-                    let b = a + chunk.len() / c;
-                    let p = Points::new(&xs[a..b], &ys[a..b], &zs[a..b], &ts[a..b]);
-                    o.program.eval_block(p, scratch, chunk);
+                    o.program
+                        .eval_block(points(a, a + chunk.len() / c), scratch, chunk);
                 },
             );
         })

@@ -103,6 +103,15 @@ def test_kernels_broadcast_and_write_into_out():
     r = proctex.perlin(x, y, frequency=4.0, out=out)
     assert r is out and np.array_equal(out, v)
     assert proctex.value(0.3, 0.4).shape == ()
+    # Python numbers take a path without arrays: the same float32 rounding, the same bits.
+    for args in [(0.3, 0.4, None), (3, -2, None), (1e6 + 0.5, 2.25, 7), (-1.75, 2**40 + 3, 0.125)]:
+        arrays = [None if a is None else np.array([a]) for a in args]
+        for f in (proctex.perlin, proctex.value, proctex.simplex):
+            one = f(*args, seed=5)
+            want = f(*arrays, seed=5)[0]
+            assert isinstance(one, np.float32) and one.tobytes() == want.tobytes(), (f, args)
+    with pytest.raises(TypeError):
+        proctex.perlin("a", 0.5)
     with pytest.raises(TypeError):
         proctex.perlin(x, y, out=np.empty((5, 7)))  # float64
     with pytest.raises(ValueError):
@@ -205,6 +214,52 @@ def test_dask_on_a_local_cluster_equals_one_render_and_round_trips_zarr(tmp_path
                             chunks=(128, 96), output="height", region=(-1, -1, 1, 1)).compute()
     want = proctex.Graph.preset("pebbles").render(200, 300, output="height", region=(-1, -1, 1, 1))
     assert np.array_equal(bits(h), bits(want))
+
+
+def test_ome_zarr_pyramid_levels_are_box_means_of_the_render(tmp_path):
+    import zarr
+
+    g = proctex.Graph.preset("marble")
+    # Odd sizes on the way up (75 x 50 -> 38 x 25), chunk edges that are not level edges.
+    path = tmp_path / "m.ome.zarr"
+    shapes = proctex.dask.to_ome_zarr(g, path, shape=(300, 200), chunks=(64, 48))
+    assert shapes == [(3, 300, 200), (3, 150, 100), (3, 75, 50), (3, 38, 25)]
+    root = zarr.open_group(str(path), mode="r")
+    assert root.metadata.zarr_format == 3
+    ome = root.attrs["ome"]
+    assert ome["version"] == "0.5"
+    ms = ome["multiscales"][0]
+    assert [a["name"] for a in ms["axes"]] == ["c", "y", "x"]
+    assert [a["type"] for a in ms["axes"]] == ["channel", "space", "space"]
+    level = g.render(200, 300)
+    for k, ds in enumerate(ms["datasets"]):
+        scale, shift = ds["coordinateTransformations"]
+        assert scale["type"] == "scale" and shift["type"] == "translation"
+        # Pixel sizes double per level; the translation is half a pixel (its centre).
+        assert scale["scale"] == [1.0, 2.0**k / 300, 2.0**k / 200]
+        assert shift["translation"] == [0.0, 2.0**k / 600, 2.0**k / 400]
+        arr = root[ds["path"]]
+        assert arr.chunks == (3, min(64, arr.shape[1]), min(48, arr.shape[2]))
+        assert np.array_equal(bits(arr[:].transpose(1, 2, 0)), bits(level)), k
+        # The next level, from its definition: the mean of each 2 x 2 block, an odd last
+        # row or column repeated.
+        h, w = level.shape[:2]
+        p = np.concatenate([level, level[-1:]], axis=0) if h % 2 else level
+        p = np.concatenate([p, p[:, -1:]], axis=1) if w % 2 else p
+        level = (((p[0::2, 0::2] + p[0::2, 1::2]) + p[1::2, 0::2]) + p[1::2, 1::2]) * np.float32(0.25)
+    # The coarsest level fits one chunk; an existing store is never overwritten.
+    assert shapes[-1][1] <= 64 and shapes[-1][2] <= 48
+    with pytest.raises(Exception):
+        proctex.dask.to_ome_zarr(g, path, shape=(300, 200), chunks=(64, 48))
+    assert np.array_equal(bits(zarr.open_group(str(path), mode="r")["0"][:].transpose(1, 2, 0)),
+                          bits(g.render(200, 300)))
+    # A scalar output has axes (y, x); levels may be fixed.
+    lv = proctex.dask.pyramid(proctex.Graph.preset("pebbles"), (128, 128), (32, 32), levels=2,
+                              output="height")
+    assert [a.shape for a in lv] == [(128, 128), (64, 64)]
+    assert lv[1].chunksize == (32, 32)
+    with pytest.raises(ValueError):
+        proctex.dask.pyramid(g, (128, 128), (32, 32), levels=0)
 
 
 def test_four_cli_shards_fill_one_store_and_verify_reports_a_missing_chunk(tmp_path):

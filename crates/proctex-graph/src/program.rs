@@ -2,7 +2,8 @@
 //!
 //! Every node becomes one or more [`Op`]s that read and write *registers*: scalar slices of
 //! [`BLOCK`] floats in a per-thread scratch buffer. Points are four registers (x, y, z, t);
-//! a colour is three consecutive registers. Registers are assigned once (static single
+//! a colour is three consecutive registers. Registers 0 to 3 are the block's input points,
+//! read in place from the caller's slices (never copied into the scratch buffer). Registers are assigned once (static single
 //! assignment), so every operation writes registers numbered above all that it reads; that
 //! is what lets [`Program::run`] borrow sources and destination without copying.
 //!
@@ -225,13 +226,37 @@ fn reg(area: &[f32], r: u32, n: usize) -> &[f32] {
     &area[s..s + n]
 }
 
-fn pts(area: &[f32], p: PtReg, n: usize) -> Points<'_> {
-    Points::new(
-        reg(area, p.0, n),
-        reg(area, p.0 + 1, n),
-        reg(area, p.0 + 2, n),
-        reg(area, p.0 + 3, n),
-    )
+/// The registers an operation reads: the block's input points (registers 0 to 3, read
+/// where the caller holds them, never copied) and the scratch registers below the
+/// operation's first destination.
+#[derive(Clone, Copy)]
+struct Sources<'a> {
+    input: Points<'a>,
+    area: &'a [f32],
+}
+
+impl<'a> Sources<'a> {
+    fn reg(self, r: u32, n: usize) -> &'a [f32] {
+        match r {
+            0 => self.input.x,
+            1 => self.input.y,
+            2 => self.input.z,
+            3 => self.input.t,
+            _ => reg(self.area, r, n),
+        }
+    }
+
+    fn pts(self, p: PtReg, n: usize) -> Points<'a> {
+        if p == PtReg::INPUT {
+            return self.input;
+        }
+        Points::new(
+            self.reg(p.0, n),
+            self.reg(p.0 + 1, n),
+            self.reg(p.0 + 2, n),
+            self.reg(p.0 + 3, n),
+        )
+    }
 }
 
 impl Program {
@@ -282,10 +307,15 @@ impl Program {
                 &p.t[start..start + n],
             );
             self.run(sub, &mut scratch.regs);
-            for ch in 0..c {
-                let r = reg(&scratch.regs, self.result.channel(ch), n);
-                for (i, v) in r.iter().enumerate() {
-                    out[(start + i) * c + ch] = *v;
+            let dst = &mut out[start * c..(start + n) * c];
+            if c == 1 {
+                dst.copy_from_slice(reg(&scratch.regs, self.result.base, n));
+            } else {
+                for ch in 0..c {
+                    let r = reg(&scratch.regs, self.result.channel(ch), n);
+                    for (px, v) in dst.chunks_exact_mut(c).zip(r) {
+                        px[ch] = *v;
+                    }
                 }
             }
             start += n;
@@ -307,9 +337,6 @@ impl Program {
 
     fn run(&self, p: Points<'_>, regs: &mut [f32]) {
         let n = p.len();
-        for (a, src) in [p.x, p.y, p.z, p.t].into_iter().enumerate() {
-            regs[a * BLOCK..a * BLOCK + n].copy_from_slice(src);
-        }
         for op in &self.ops {
             // Every op writes registers above all it reads (SSA order), so split there.
             let first_dst = match op {
@@ -323,11 +350,12 @@ impl Program {
                 | Op::Mix { dst, .. }
                 | Op::Ramp { dst, .. } => dst.base,
             };
-            let (src, dst) = regs.split_at_mut(first_dst as usize * BLOCK);
+            let (area, dst) = regs.split_at_mut(first_dst as usize * BLOCK);
+            let src = Sources { input: p, area };
             let d = |k: usize| k * BLOCK..k * BLOCK + n;
             match op {
                 Op::Affine { src: s, m, .. } => {
-                    let q = pts(src, *s, n);
+                    let q = src.pts(*s, n);
                     for (row, mr) in m.iter().enumerate() {
                         let o = &mut dst[d(row)];
                         for i in 0..n {
@@ -345,7 +373,7 @@ impl Program {
                     shift,
                     ..
                 } => {
-                    let q = pts(src, *s, n);
+                    let q = src.pts(*s, n);
                     for (a, c) in [q.x, q.y, q.z, q.t].into_iter().enumerate() {
                         let o = &mut dst[d(a)];
                         for i in 0..n {
@@ -356,12 +384,12 @@ impl Program {
                 Op::Displace {
                     src: s, by, scale, ..
                 } => {
-                    let q = pts(src, *s, n);
+                    let q = src.pts(*s, n);
                     for (a, c) in [q.x, q.y, q.z, q.t].into_iter().enumerate() {
                         let o = &mut dst[d(a)];
                         match by[a] {
                             Some(r) => {
-                                let b = reg(src, r, n);
+                                let b = src.reg(r, n);
                                 for i in 0..n {
                                     o[i] = c[i] + *scale * b[i];
                                 }
@@ -371,7 +399,7 @@ impl Program {
                     }
                 }
                 Op::Field { pts: q, field, .. } => {
-                    field.0.eval_block(pts(src, *q, n), &mut dst[d(0)])
+                    field.0.eval_block(src.pts(*q, n), &mut dst[d(0)])
                 }
                 Op::Const { dst: v, value } => {
                     for ch in 0..v.channels as usize {
@@ -380,7 +408,7 @@ impl Program {
                 }
                 Op::Map { src: a, dst: v, f } => {
                     for ch in 0..v.channels as usize {
-                        let x = reg(src, a.channel(ch), n);
+                        let x = src.reg(a.channel(ch), n);
                         let o = &mut dst[d(ch)];
                         for i in 0..n {
                             o[i] = match *f {
@@ -393,8 +421,8 @@ impl Program {
                 }
                 Op::Zip { a, b, dst: v, f } => {
                     for ch in 0..v.channels as usize {
-                        let x = reg(src, a.channel(ch), n);
-                        let y = reg(src, b.channel(ch), n);
+                        let x = src.reg(a.channel(ch), n);
+                        let y = src.reg(b.channel(ch), n);
                         let o = &mut dst[d(ch)];
                         for i in 0..n {
                             o[i] = match f {
@@ -408,10 +436,10 @@ impl Program {
                     }
                 }
                 Op::Mix { a, b, t, dst: v } => {
-                    let t = reg(src, *t, n);
+                    let t = src.reg(*t, n);
                     for ch in 0..v.channels as usize {
-                        let x = reg(src, a.channel(ch), n);
-                        let y = reg(src, b.channel(ch), n);
+                        let x = src.reg(a.channel(ch), n);
+                        let y = src.reg(b.channel(ch), n);
                         let o = &mut dst[d(ch)];
                         for i in 0..n {
                             o[i] = x[i] + (y[i] - x[i]) * t[i];
@@ -426,7 +454,7 @@ impl Program {
                 } => {
                     let mut states = [FractalState::<f32>::new(); BLOCK];
                     for (r, oct) in values.iter().zip(octaves) {
-                        let v = reg(src, *r, n);
+                        let v = src.reg(*r, n);
                         for (st, &x) in states.iter_mut().zip(v) {
                             st.step(*kind, oct, x);
                         }
@@ -436,7 +464,7 @@ impl Program {
                     }
                 }
                 Op::Ramp { src: a, ramp, .. } => {
-                    let x = reg(src, *a, n);
+                    let x = src.reg(*a, n);
                     let (r, rest) = dst.split_at_mut(BLOCK);
                     let (g, b) = rest.split_at_mut(BLOCK);
                     ramp.eval_block(x, [&mut r[..n], &mut g[..n], &mut b[..n]]);
@@ -447,7 +475,7 @@ impl Program {
                     op,
                     ..
                 } => {
-                    let ins: Vec<&[f32]> = inputs.iter().map(|r| reg(src, *r, n)).collect();
+                    let ins: Vec<&[f32]> = inputs.iter().map(|r| src.reg(*r, n)).collect();
                     let mut outs: Vec<&mut [f32]> = dst
                         .chunks_mut(BLOCK)
                         .take(*outputs as usize)
