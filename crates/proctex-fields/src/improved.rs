@@ -378,6 +378,33 @@ impl ImprovedPerlin {
         self.eval_core::<R, D, GRAD, false, true>(p)
     }
 
+    /// The permutation hashes of the `2^D` corners of the cells `cell` (`[lower, upper]`
+    /// per axis), level by level: the reference chain `P[P[P[X] + Y] + Z]` shares its
+    /// prefixes between corners (corner bit `a` is axis `a`), so D = 3 takes 2 + 4 + 8
+    /// lookups instead of 8 × 3. The trailing levels of the 2D slice and of 1D (cells 0)
+    /// are precomposed tables.
+    #[inline(always)]
+    fn perm_hashes<U: Uint, const D: usize>(&self, cell: &[[U; 2]; D]) -> [U; 16] {
+        let mut hashes = [U::splat(0); 16];
+        let first = match D {
+            1 => &self.perm3,
+            2 => &self.perm2,
+            _ => &self.perm,
+        };
+        // Level 0 (x), then y, z, t: corner c of level a+1 extends corner c & mask.
+        for (b, h) in hashes.iter_mut().enumerate().take(2) {
+            *h = U::gather_u(if D == 1 { first } else { &self.perm }, cell[0][b]);
+        }
+        for a in 1..D {
+            let table = if a == 1 && D == 2 { first } else { &self.perm };
+            for c in (0..(2usize << a)).rev() {
+                let prev = hashes[c & ((1 << a) - 1)];
+                hashes[c] = U::gather_u(table, prev.wadd(cell[a][c >> a & 1]));
+            }
+        }
+        hashes
+    }
+
     #[inline(always)]
     fn eval_hashed<R: Real, const D: usize, const GRAD: bool>(&self, p: [R; D]) -> (R, [R; D]) {
         self.eval_core::<R, D, GRAD, true, true>(p)
@@ -413,27 +440,23 @@ impl ImprovedPerlin {
                 du[a] = Fade::Quintic.slope(f[a]);
             }
         });
-        // Permutation hashes of every corner, level by level: the reference chain
-        // `P[P[P[X] + Y] + Z]` shares its prefixes between corners (corner bit `a` is axis
-        // `a`), so D = 3 takes 2 + 4 + 8 lookups instead of 8 × 3. The trailing levels of
-        // the 2D slice and of 1D (cells 0) are precomposed tables.
+        // Permutation hashes of every corner ([`Self::perm_hashes`]).
         let mut hashes = [R::U::splat(0); 16];
         if !HASHED {
-            let first = match D {
-                1 => &self.perm3,
-                2 => &self.perm2,
-                _ => &self.perm,
-            };
-            // Level 0 (x), then y, z, t: corner c of level a+1 extends corner c & mask.
-            for (b, h) in hashes.iter_mut().enumerate().take(2) {
-                *h = R::U::gather_u(if D == 1 { first } else { &self.perm }, cell[0][b]);
-            }
-            for a in 1..D {
-                let table = if a == 1 && D == 2 { first } else { &self.perm };
-                for c in (0..(2usize << a)).rev() {
-                    let prev = hashes[c & ((1 << a) - 1)];
-                    hashes[c] = R::U::gather_u(table, prev.wadd(cell[a][c >> a & 1]));
+            // Where every lane lies in the same cell (most vectors of a block: neighbouring
+            // points), the chain runs once on scalars and is broadcast — the same values
+            // without the lane-wise table reads.
+            let mut one_cell = R::LANES > 1;
+            axes!(a < D, one_cell = one_cell && cell[a][0].is_uniform());
+            if one_cell {
+                let mut lane0 = [[0u32; 2]; D];
+                axes!(a < D, lane0[a] = [cell[a][0].lane(0), cell[a][1].lane(0)]);
+                let h = self.perm_hashes::<u32, D>(&lane0);
+                for (v, h) in hashes.iter_mut().zip(h).take(1 << D) {
+                    *v = R::U::splat(h);
                 }
+            } else {
+                hashes = self.perm_hashes::<R::U, D>(&cell);
             }
         }
         let mut val = [R::zero(); 16];

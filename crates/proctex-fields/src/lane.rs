@@ -171,6 +171,13 @@ pub trait Uint:
     }
     /// Lane-wise equality.
     fn eq(self, o: Self) -> Self::M;
+    /// True when every lane holds the value of lane 0. Table reads of such lanes are one
+    /// scalar read and a broadcast (at AVX2 and below a lane-wise read is one load per
+    /// lane), which is what neighbouring points of a block in one lattice cell allow.
+    #[inline(always)]
+    fn is_uniform(self) -> bool {
+        !(!self.eq(Self::splat(self.lane(0)))).any()
+    }
     /// Reads `table[idx & (table.len() - 1)]` per lane; `table.len()` must be a power of two.
     fn gather_u(table: &[u32], idx: Self) -> Self;
     /// The lanes read as `i32`, reduced to `[0, m)` (Euclidean remainder; `m ≥ 1`, and

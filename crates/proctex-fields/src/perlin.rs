@@ -201,6 +201,20 @@ impl Perlin {
                 sl[a] = self.fade.slope(f[a]);
             }
         }
+        // Where every lane lies in the same cell (most vectors of a block: neighbouring
+        // points), each corner's table reads are one scalar read and a broadcast — the
+        // same values without the lane-wise reads.
+        let mut one_cell = R::LANES > 1;
+        for c in &cell {
+            one_cell = one_cell && c[0].is_uniform();
+        }
+        let read = |table: &[f32], h: R::U| {
+            if one_cell {
+                R::splat(f32::gather(table, h.lane(0)))
+            } else {
+                R::gather(table, h)
+            }
+        };
         let mut sum = R::zero();
         let mut grad = [R::zero(); D];
         for corner in 0..(1usize << D) {
@@ -218,10 +232,10 @@ impl Perlin {
                 }
             }
             let h = lattice(self.seed, coords);
-            let mut k = R::gather(&self.value, h);
+            let mut k = read(&self.value, h);
             let mut g = [R::zero(); D];
             for a in 0..D {
-                g[a] = R::gather(&self.grad[a], h);
+                g[a] = read(&self.grad[a], h);
                 k = k + g[a] * off[a];
             }
             sum = sum + weight * k;

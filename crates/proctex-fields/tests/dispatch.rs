@@ -1,6 +1,8 @@
 //! Every compiled instruction-set level gives the same bits as the portable path, and a point
 //! evaluated alone (`eval_point`, a block of one point) the same bits as in a block of
-//! many, for every kernel of this crate.
+//! many, for every kernel of this crate. A point alone fills every lane, so it takes the
+//! kernels' one-cell path (the permutation and gradient tables read once and broadcast);
+//! the scattered points of the block take the lane-wise table reads.
 
 use proctex_fields::dispatch::Level;
 use proctex_fields::distance::{AxisDistance, PlaneDistance};
