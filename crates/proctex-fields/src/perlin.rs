@@ -190,7 +190,9 @@ impl Perlin {
         let mut f = [R::zero(); D];
         let mut w = [(R::zero(), R::zero()); D];
         let mut sl = [R::zero(); D];
-        for a in 0..D {
+        // Axes are stepped through with `axes!` (written out), not loops: see `axes!`
+        // (macros.rs) for what LLVM's loop vectoriser does to such loops otherwise.
+        axes!(a < D, {
             let fl = p[a].floor();
             let c = p[a].floor_to_u();
             cell[a] = [self.period.wrap(a, c), self.period.step(a, c, 1)];
@@ -200,28 +202,19 @@ impl Perlin {
             if GRAD {
                 sl[a] = self.fade.slope(f[a]);
             }
-        }
+        });
         // Where every lane lies in the same cell (most vectors of a block: neighbouring
-        // points), each corner's table reads are one scalar read and a broadcast — the
-        // same values without the lane-wise reads.
+        // points), each corner is hashed once on scalars and its table entries broadcast —
+        // the same values without the lane-wise hashes and table reads.
         let mut one_cell = R::LANES > 1;
-        for c in &cell {
-            one_cell = one_cell && c[0].is_uniform();
-        }
-        let read = |table: &[f32], h: R::U| {
-            if one_cell {
-                R::splat(f32::gather(table, h.lane(0)))
-            } else {
-                R::gather(table, h)
-            }
-        };
+        axes!(a < D, one_cell = one_cell && cell[a][0].is_uniform());
         let mut sum = R::zero();
         let mut grad = [R::zero(); D];
         for corner in 0..(1usize << D) {
             let mut coords = [R::U::splat(0); D];
             let mut weight = R::one();
             let mut off = f;
-            for a in 0..D {
+            axes!(a < D, {
                 if corner >> a & 1 == 1 {
                     coords[a] = cell[a][1];
                     weight = weight * w[a].1;
@@ -230,26 +223,33 @@ impl Perlin {
                     coords[a] = cell[a][0];
                     weight = weight * w[a].0;
                 }
-            }
-            let h = lattice(self.seed, coords);
-            let mut k = read(&self.value, h);
+            });
             let mut g = [R::zero(); D];
-            for a in 0..D {
-                g[a] = read(&self.grad[a], h);
-                k = k + g[a] * off[a];
+            let mut k;
+            if one_cell {
+                let mut c0 = [0u32; D];
+                axes!(a < D, c0[a] = coords[a].lane(0));
+                let h = lattice::<u32, D>(self.seed, c0);
+                k = R::splat(f32::gather(&self.value, h));
+                axes!(a < D, g[a] = R::splat(f32::gather(&self.grad[a], h)));
+            } else {
+                let h = lattice(self.seed, coords);
+                k = R::gather(&self.value, h);
+                axes!(a < D, g[a] = R::gather(&self.grad[a], h));
             }
+            axes!(a < D, k = k + g[a] * off[a]);
             sum = sum + weight * k;
             if GRAD {
-                for a in 0..D {
+                axes!(a < D, {
                     // ∂W/∂x_a: the slope of axis a times the other axes' weights.
                     let mut dw = if corner >> a & 1 == 1 { sl[a] } else { -sl[a] };
-                    for b in 0..D {
+                    axes!(b < D, {
                         if b != a {
                             dw = dw * if corner >> b & 1 == 1 { w[b].1 } else { w[b].0 };
                         }
-                    }
+                    });
                     grad[a] = grad[a] + dw * k + weight * g[a];
-                }
+                });
             }
         }
         (sum, grad)

@@ -171,6 +171,43 @@ fn marble(n: usize) -> Runner {
     })
 }
 
+/// The parts of [`marble`] alone, over the same pixel centres: the stratum plane's distance,
+/// six octaves of 3D turbulence of the seed-form Perlin noise at frequency 2.5, and the
+/// seven-stop smooth repeating ramp of `3·distance + turbulence` (the preset's nodes, as
+/// library calls, fused by hand). `marble2048` over this row is the evaluator's overhead.
+fn marble_parts(n: usize) -> Runner {
+    use proctex::fields::distance::PlaneDistance;
+    use proctex::textures::color_ramp::{ColorRamp, RampInterpolation};
+    let plane = PlaneDistance::new([1.0, 0.4, 0.0], [0.0; 3]);
+    let turb = Fractal::new(
+        Perlin::new(1, 3).with_frequency(2.5),
+        FractalParams::turbulence(6),
+    );
+    let stops = [0.0, 0.38, 0.47, 0.5, 0.54, 0.7, 1.0]
+        .iter()
+        .enumerate()
+        .map(|(k, &at)| (at, [0.9 - 0.1 * k as f32, 0.8, 0.7]))
+        .collect();
+    let ramp = ColorRamp::new(stops, RampInterpolation::Smooth, true).expect("ramp");
+    let xs: Vec<f32> = (0..n).map(|i| (i as f32 + 0.5) / n as f32).collect();
+    let zeros = vec![0.0f32; n];
+    let mut ys = vec![0.0f32; n];
+    let (mut d, mut t) = (vec![0.0f32; n], vec![0.0f32; n]);
+    let (mut g, mut b) = (vec![0.0f32; n], vec![0.0f32; n]);
+    Box::new(move |out: &mut [f32]| {
+        for (j, row) in out.chunks_mut(n).enumerate() {
+            ys.fill(1.0 - (j as f32 + 0.5) / n as f32);
+            let p = Points::new(&xs, &ys, &zeros, &zeros);
+            plane.eval_block(p, &mut d);
+            turb.eval_block(p, &mut t);
+            for (v, &tv) in d.iter_mut().zip(&t) {
+                *v = *v * 3.0 + tv;
+            }
+            ramp.eval_block(&d, [row, &mut g, &mut b]);
+        }
+    })
+}
+
 /// Every case, in table order. `scale` divides the grid sides (1 = the documented sizes).
 pub fn cases(scale: usize) -> Vec<Case> {
     use fastnoise_lite::NoiseType as T;
@@ -336,5 +373,6 @@ pub fn cases(scale: usize) -> Vec<Case> {
         add(name, "simdnoise", n2 * n2, simd_2d("fbm", n2, step));
     }
     add("marble2048", "proctex", nm * nm, marble(nm));
+    add("marble_parts", "proctex", nm * nm, marble_parts(nm));
     v
 }
