@@ -2,7 +2,8 @@
 
 Workloads over a 1024 x 1024 grid: 2D Perlin, 3D Perlin (z = 0.5), 2D simplex, 6-octave
 fBm of 2D Perlin. Each library is timed on one thread and, where it can, on all threads;
-the ratios printed are peer time / proctex time (> 1: proctex is faster). A peer that does
+the ratios printed are peer time / proctex time (> 1: proctex is faster), each from runs of
+the two taken in turn so that the machine's drift falls on both. A peer that does
 not install is skipped and says so. Also: the binding's overhead per call (one point).
 
     pip install pyfastnoiselite noise vnoise pyfastnoisesimd   # what installs
@@ -29,6 +30,21 @@ def best(f, repeat):
         f()
         ts.append(time.perf_counter() - t)
     return min(ts)
+
+
+def paired(f, g, repeat):
+    """The best times of `f` and `g`, run in turn `repeat` times each."""
+    f()
+    g()
+    tf, tg = [], []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        f()
+        tf.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        g()
+        tg.append(time.perf_counter() - t)
+    return min(tf), min(tg)
 
 
 def cpu_model():
@@ -143,14 +159,17 @@ def main():
     for w, f in ours.items():
         base[w] = (best(lambda: f(1), args.repeat), best(lambda: f(None), args.repeat))
         print(f"proctex {w:<10} 1 thread {base[w][0] * 1e3:8.2f} ms   all {base[w][1] * 1e3:8.2f} ms")
+    # Each ratio comes from runs taken in turn (peer, proctex, peer, ...), so a drift in the
+    # machine's speed falls on both sides of it.
     for name, work in peers(n, freq).items():
         scale = 16.0 if name.startswith("noise ") else 1.0
         for w, f in work.items():
-            t1 = best(lambda: f(1), args.repeat) * scale
-            ta = best(lambda: f(None), args.repeat) * scale
+            t1, o1 = paired(lambda: f(1), lambda: ours[w](1), args.repeat)
+            ta, oa = paired(lambda: f(None), lambda: ours[w](None), args.repeat)
+            t1, ta = t1 * scale, ta * scale
             print(
-                f"{name:<34} {w:<10} 1 thread {t1 * 1e3:9.2f} ms ({t1 / base[w][0]:6.1f}x)   "
-                f"all {ta * 1e3:9.2f} ms ({ta / base[w][1]:6.1f}x)"
+                f"{name:<34} {w:<10} 1 thread {t1 * 1e3:9.2f} ms ({t1 / o1:6.1f}x, proctex "
+                f"{o1 * 1e3:.2f})   all {ta * 1e3:9.2f} ms ({ta / oa:6.1f}x, proctex {oa * 1e3:.2f})"
             )
     t = time.perf_counter()
     k = 20000
