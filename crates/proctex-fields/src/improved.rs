@@ -442,17 +442,21 @@ impl ImprovedPerlin {
         });
         // Permutation hashes of every corner ([`Self::perm_hashes`]).
         let mut hashes = [R::U::splat(0); 16];
+        // Where every lane lies in the same cell (most vectors of a block: neighbouring
+        // points), the chain runs once on scalars (`one_hashes`) and is broadcast — the same
+        // values without the lane-wise table reads — and in 2D and 3D each corner's gradient
+        // is a broadcast table entry, dotted in the table form `((0 + g₀o₀) + g₁o₁) + g₂o₂`
+        // (the bits of `grad_dot`, see there).
+        let mut one_cell = false;
+        let mut one_hashes = [0u32; 16];
         if !HASHED {
-            // Where every lane lies in the same cell (most vectors of a block: neighbouring
-            // points), the chain runs once on scalars and is broadcast — the same values
-            // without the lane-wise table reads.
-            let mut one_cell = R::LANES > 1;
+            one_cell = R::LANES > 1;
             axes!(a < D, one_cell = one_cell && cell[a][0].is_uniform());
             if one_cell {
                 let mut lane0 = [[0u32; 2]; D];
                 axes!(a < D, lane0[a] = [cell[a][0].lane(0), cell[a][1].lane(0)]);
-                let h = self.perm_hashes::<u32, D>(&lane0);
-                for (v, h) in hashes.iter_mut().zip(h).take(1 << D) {
+                one_hashes = self.perm_hashes::<u32, D>(&lane0);
+                for (v, h) in hashes.iter_mut().zip(one_hashes).take(1 << D) {
                     *v = R::U::splat(h);
                 }
             } else {
@@ -485,7 +489,15 @@ impl ImprovedPerlin {
                 // Top bits of the hash: 16 gradients (1D, 3D) or 32 (4D).
                 h = multiplicative(self.seed, c) >> if D == 4 { 27 } else { 28 };
             }
-            if D == 2 || D == 3 {
+            if one_cell && (D == 2 || D == 3) {
+                let k = (one_hashes[corner] & 15) as usize;
+                let mut v = R::zero();
+                axes!(a < D, v = v + R::splat(GRAD3[a][k]) * o[a]);
+                val[corner] = v;
+                if GRAD {
+                    axes!(a < D, grad[corner][a] = R::splat(GRAD3[a][k]));
+                }
+            } else if D == 2 || D == 3 {
                 val[corner] = grad_dot(h, o);
                 if GRAD {
                     axes!(a < D, grad[corner][a] = R::lookup16(&GRAD3[a], h));
