@@ -3,9 +3,10 @@
 //! Every node becomes one or more [`Op`]s that read and write *registers*: scalar slices of
 //! [`BLOCK`] floats in a per-thread scratch buffer. Points are four registers (x, y, z, t);
 //! a colour is three consecutive registers. Registers 0 to 3 are the block's input points,
-//! read in place from the caller's slices (never copied into the scratch buffer). Registers are assigned once (static single
-//! assignment), so every operation writes registers numbered above all that it reads; that
-//! is what lets [`Program::run`] borrow sources and destination without copying.
+//! read in place from the caller's slices (never copied into the scratch buffer).
+//! Registers are assigned once (static single assignment), so every operation writes
+//! registers numbered above all that it reads; that is what lets [`Program::run`] borrow
+//! sources and destination without copying.
 //!
 //! The program runs node by node over a whole block — no per-sample dynamic dispatch, no
 //! allocation in the loop — and each field op runs its lane kernel over the block.
