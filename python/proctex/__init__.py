@@ -197,13 +197,12 @@ def _graph_of(node: str, seed: int) -> _Graph:
 
 
 _F32 = np.dtype(np.float32)
-
-
 _SCALARS = (float, int)
 
 
 def _evaluate(kernel: _Graph, coords: Sequence, out, threads) -> np.ndarray:
     """Evaluates the one-node graph `kernel` at the broadcast coordinates (None: 0)."""
+    threads = _threads(threads)
     if out is None and all(c is None or type(c) in _SCALARS for c in coords):
         # Python numbers: one point, no arrays (a float32 scalar, as numpy would give).
         return _F32.type(kernel._eval_point(*coords))
@@ -240,8 +239,7 @@ def _evaluate(kernel: _Graph, coords: Sequence, out, threads) -> np.ndarray:
         if not out.flags.c_contiguous:
             raise ValueError("out must be C-contiguous")
         result = out
-    kernel._eval(flat[0], flat[1], flat[2], flat[3], result.reshape(n), None,
-                 None if threads is None else _threads(threads))
+    kernel._eval(flat[0], flat[1], flat[2], flat[3], result.reshape(n), None, threads)
     return result
 
 

@@ -112,6 +112,8 @@ def test_kernels_broadcast_and_write_into_out():
             assert isinstance(one, np.float32) and one.tobytes() == want.tobytes(), (f, args)
     with pytest.raises(TypeError):
         proctex.perlin("a", 0.5)
+    with pytest.raises(ValueError):
+        proctex.perlin(0.5, 0.5, threads=0)
     with pytest.raises(TypeError):
         proctex.perlin(x, y, out=np.empty((5, 7)))  # float64
     with pytest.raises(ValueError):
