@@ -91,13 +91,19 @@ class Graph:
         seed: Optional[int] = None,
         tileable: bool = False,
         threads: Optional[int] = None,
+        footprint: bool = False,
     ) -> np.ndarray:
         """Renders ``output`` (default: the first) over ``region`` = (x0, y0, x1, y1).
 
         Returns float32 of shape (height, width) for scalars or (height, width, 3) for
         colours: raw linear values, row 0 at the top (y = y1), like every image array.
+        With ``footprint=True`` each pixel is filtered over its footprint (the pixel step),
+        as ``proctex render --footprint``: fractal sums fade the octaves above the pixel's
+        Nyquist limit and antialiased patterns widen their box; by default, point samples.
         """
-        return self._render(width, height, None, output, region, t, z, seed, tileable, threads)
+        return self._render(
+            width, height, None, output, region, t, z, seed, tileable, threads, footprint
+        )
 
     def render_chunk(
         self,
@@ -113,14 +119,19 @@ class Graph:
         seed: Optional[int] = None,
         tileable: bool = False,
         threads: Optional[int] = None,
+        footprint: bool = False,
     ) -> np.ndarray:
         """The rows ``rows[0]:rows[1]`` and columns ``cols[0]:cols[1]`` of
         ``render(width, height, ...)``, with the same bits, without rendering the rest."""
         (r0, r1), (c0, c1) = rows, cols
         rect = (int(c0), int(r0), int(c1), int(r1))
-        return self._render(width, height, rect, output, region, t, z, seed, tileable, threads)
+        return self._render(
+            width, height, rect, output, region, t, z, seed, tileable, threads, footprint
+        )
 
-    def _render(self, width, height, rect, output, region, t, z, seed, tileable, threads):
+    def _render(
+        self, width, height, rect, output, region, t, z, seed, tileable, threads, footprint=False
+    ):
         """The checked call into the core: the whole image, or the pixel rectangle `rect`
         = (c0, r0, c1, r1) of it, shaped (h, w) or (h, w, channels)."""
         _check_count(width, "width")
@@ -136,6 +147,7 @@ class Graph:
             bool(tileable),
             _threads(threads),
             rect,
+            bool(footprint),
         )
         h, w = (height, width) if rect is None else (rect[3] - rect[1], rect[2] - rect[0])
         return flat.reshape((h, w) if c == 1 else (h, w, c))

@@ -38,6 +38,7 @@ class Graph:
         tileable: bool = False,
         threads: Optional[int] = None,
         rect: Optional[Tuple[int, int, int, int]] = None,
+        footprint: bool = False,
     ) -> Tuple[npt.NDArray[np.float32], int]: ...
     def _eval_point(self, x: float, y: float, z: Optional[float] = None, t: Optional[float] = None) -> float: ...
     def _eval(

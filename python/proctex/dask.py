@@ -34,10 +34,12 @@ def _graph(text: str) -> Graph:
     return Graph.from_toml(text, "<dask>")
 
 
-def _chunk(text, width, height, rows, cols, output, region, t, z, seed, tileable, threads):
+def _chunk(
+    text, width, height, rows, cols, output, region, t, z, seed, tileable, threads, footprint
+):
     return _graph(text).render_chunk(
         width, height, rows, cols, output=output, region=region, t=t, z=z,
-        seed=seed, tileable=tileable, threads=threads,
+        seed=seed, tileable=tileable, threads=threads, footprint=footprint,
     )
 
 
@@ -57,9 +59,11 @@ def render(
     seed: Optional[int] = None,
     tileable: bool = False,
     threads: Optional[int] = None,
+    footprint: bool = False,
 ):
     """A lazy ``dask.array.Array`` of ``graph.render(shape[1], shape[0], ...)`` in chunks
-    of ``chunks`` = (rows, columns); colour outputs get a third axis of 3 in one chunk."""
+    of ``chunks`` = (rows, columns); colour outputs get a third axis of 3 in one chunk.
+    ``footprint`` filters each pixel over its footprint, as ``Graph.render``."""
     import dask.array as da
     from dask.highlevelgraph import HighLevelGraph
 
@@ -71,7 +75,9 @@ def render(
     text = graph.toml
     region = tuple(float(v) for v in region)
     rows, cols = _splits(height, ch), _splits(width, cw)
-    name = "proctex-render-" + _token(text, shape, chunks, output, region, t, z, seed, tileable)
+    name = "proctex-render-" + _token(
+        text, shape, chunks, output, region, t, z, seed, tileable, bool(footprint)
+    )
     dsk = {}
     r0 = 0
     for i, h in enumerate(rows):
@@ -81,6 +87,7 @@ def render(
             dsk[key] = (
                 _chunk, text, width, height, (r0, r0 + h), (c0, c0 + w),
                 output, region, float(t), float(z), seed, bool(tileable), threads,
+                bool(footprint),
             )
             c0 += w
         r0 += h

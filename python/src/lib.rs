@@ -186,7 +186,7 @@ impl Graph {
 
     /// Renders `output` into a new flat float32 array (row-major, top row first, channels
     /// interleaved).
-    #[pyo3(signature = (width, height, output=None, region=(0.0, 0.0, 1.0, 1.0), t=0.0, z=0.0, seed=None, tileable=false, threads=None, rect=None))]
+    #[pyo3(signature = (width, height, output=None, region=(0.0, 0.0, 1.0, 1.0), t=0.0, z=0.0, seed=None, tileable=false, threads=None, rect=None, footprint=false))]
     #[allow(clippy::too_many_arguments)]
     fn _render<'py>(
         &self,
@@ -201,6 +201,7 @@ impl Graph {
         tileable: bool,
         threads: Option<usize>,
         rect: Option<(usize, usize, usize, usize)>,
+        footprint: bool,
     ) -> PyResult<(Bound<'py, PyArray1<f32>>, usize)> {
         if width == 0 || height == 0 {
             return Err(PyValueError::new_err(format!(
@@ -234,6 +235,7 @@ impl Graph {
             t,
             z,
             window: [x0, y0, x1, y1],
+            footprint,
             ..RenderOptions::default()
         };
         let raster = py

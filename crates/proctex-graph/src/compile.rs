@@ -15,7 +15,7 @@ use crate::document::{Document, NodeDef, Value};
 use crate::error::{ErrorKind, GraphError};
 use crate::limits::{self, estimate, figure, Budget};
 use crate::material::Role;
-use crate::program::{Op, Program, PtReg, SharedField, ValReg};
+use crate::program::{Op, Program, PtReg, SharedField, ValReg, FIRST_FREE};
 use crate::registry::{self, DefaultValue, NodeSpec, ParamKind, RangeRule};
 use crate::validate::validate;
 
@@ -146,9 +146,11 @@ impl Graph {
                 cost: 0.0,
                 setup: &mut setup,
                 ops: Vec::new(),
-                registers: 4,
+                registers: FIRST_FREE,
                 memo: HashMap::new(),
                 linear: HashMap::from([(PtReg::INPUT, Some([1.0; 4]))]),
+                footprint_scale: HashMap::from([(PtReg::INPUT, 1.0)]),
+                detail: HashMap::new(),
                 time_rate: HashMap::from([(PtReg::INPUT, Some([0.0, 0.0, 0.0, 1.0]))]),
                 tileable: options.tileable,
                 loop_time: options.loop_time,
@@ -167,13 +169,15 @@ impl Graph {
                     e
                 }
             })?;
+            let mut program = Program {
+                ops: c.ops,
+                registers: c.registers,
+                result,
+            };
+            program.measure_fades();
             outputs.push(CompiledOutput {
                 name: o.name.clone(),
-                program: Program {
-                    ops: c.ops,
-                    registers: c.registers,
-                    result,
-                },
+                program,
                 range: o
                     .range
                     .or_else(|| (result.channels == 1).then(|| nominal_range(doc, node, 0))),
@@ -301,6 +305,12 @@ struct Compiler<'d> {
     /// Per point register, the diagonal of its linear map from the input points (`None`
     /// when the map is not diagonal, e.g. rotated).
     linear: HashMap<PtReg, Option<[f32; 4]>>,
+    /// Per point register, how much wider a footprint is there than at the input points
+    /// (the largest stretch of a unit step along x, y or z; a warp keeps its source's).
+    footprint_scale: HashMap<PtReg, f32>,
+    /// Per scalar register, the highest frequency it holds in cycles per unit of the input
+    /// points, where known (a node's `frequency` at its points; the largest of the inputs).
+    detail: HashMap<u32, f32>,
     /// Per point register, the rate of change of its coordinates with the input `t`
     /// (`None` when unknown), for [`CompileOptions::loop_time`].
     time_rate: HashMap<PtReg, Option<[f32; 4]>>,
@@ -662,6 +672,61 @@ impl<'d> NodeCtx<'_, 'd> {
         }
     }
 
+    /// How much wider a footprint is at `pts` than at the input points.
+    #[must_use]
+    pub fn footprint_scale_at(&self, pts: PtReg) -> f32 {
+        self.c.footprint_scale.get(&pts).copied().unwrap_or(1.0)
+    }
+
+    /// The highest frequency of a compiled value in cycles per unit of the input points,
+    /// where known.
+    #[must_use]
+    pub fn detail(&self, v: ValReg) -> Option<f32> {
+        self.c.detail.get(&v.base).copied()
+    }
+
+    /// Records `v`'s highest frequency (cycles per unit of the input points), where a node
+    /// knows it better than its `frequency` parameter says.
+    pub fn set_detail(&mut self, v: ValReg, cycles: f32) {
+        self.c.detail.insert(v.base, cycles);
+    }
+
+    /// The node's band limit at `pts` in cycles per unit of the input points: its
+    /// `frequency` (1 for a node without one) times the footprint scale there.
+    fn band_at(&self, pts: PtReg) -> f32 {
+        let f = if self.spec.param("frequency").is_some() {
+            self.number("frequency").unwrap_or(1.0)
+        } else {
+            1.0
+        };
+        f.abs() * self.footprint_scale_at(pts)
+    }
+
+    /// Emits an antialiased pattern: `fixed` (the pattern at its own `width`) when
+    /// point-sampled, `varying` over the footprint at the node's points combined with
+    /// `width` otherwise ([`Op::Filtered`]).
+    pub fn filtered(
+        &mut self,
+        fixed: impl Field + 'static,
+        varying: Arc<dyn crate::program::VaryingFilter>,
+        width: f32,
+    ) -> ValReg {
+        let pts = self.pts;
+        let dst = self.alloc(1);
+        let scale = self.footprint_scale_at(pts);
+        self.emit(Op::Filtered {
+            pts,
+            dst: dst.base,
+            fixed: SharedField(Arc::new(fixed)),
+            varying,
+            width,
+            scale,
+        });
+        let band = self.band_at(pts);
+        self.c.detail.insert(dst.base, band);
+        dst
+    }
+
     /// Allocates a value register of `channels` channels.
     pub fn alloc(&mut self, channels: u8) -> ValReg {
         ValReg {
@@ -728,6 +793,40 @@ impl<'d> NodeCtx<'_, 'd> {
         };
         if let Some((dst, d)) = derived {
             self.c.linear.insert(dst, d);
+        }
+        let scale_of =
+            |c: &Compiler<'_>, p: &PtReg| c.footprint_scale.get(p).copied().unwrap_or(1.0);
+        let stretch = match &op {
+            Op::Affine { src, dst, m } => {
+                let column = |j: usize| (0..3).map(|i| m[i][j] * m[i][j]).sum::<f32>().sqrt();
+                let s = column(0).max(column(1)).max(column(2));
+                Some((*dst, scale_of(self.c, src) * s))
+            }
+            Op::ScaleShift {
+                src, dst, scale, ..
+            } => Some((*dst, scale_of(self.c, src) * scale.abs())),
+            Op::Displace { src, dst, .. } => Some((*dst, scale_of(self.c, src))),
+            _ => None,
+        };
+        if let Some((dst, s)) = stretch {
+            self.c.footprint_scale.insert(dst, s);
+        }
+        let detail = |c: &Compiler<'_>, regs: &[u32]| {
+            regs.iter()
+                .filter_map(|r| c.detail.get(r).copied())
+                .reduce(f32::max)
+        };
+        let band = match &op {
+            Op::Map { src, dst, .. } => Some((dst.base, detail(self.c, &[src.base]))),
+            Op::Zip { a, b, dst, .. } => Some((dst.base, detail(self.c, &[a.base, b.base]))),
+            Op::Mix { a, b, t, dst } => Some((dst.base, detail(self.c, &[a.base, b.base, *t]))),
+            Op::Fractal { values, dst, .. } => Some((*dst, detail(self.c, values))),
+            Op::Ramp { src, dst, .. } => Some((dst.base, detail(self.c, &[*src]))),
+            Op::Custom { inputs, dst, .. } => Some((*dst, detail(self.c, inputs))),
+            _ => None,
+        };
+        if let Some((dst, Some(f))) = band {
+            self.c.detail.insert(dst, f);
         }
         if let Some((dst, r)) = rate {
             self.c.time_rate.insert(dst, r);
@@ -858,6 +957,8 @@ impl<'d> NodeCtx<'_, 'd> {
             dst: dst.base,
             field: SharedField(field),
         });
+        let band = self.band_at(pts);
+        self.c.detail.insert(dst.base, band);
         dst
     }
 

@@ -2,8 +2,9 @@
 //!
 //! Every node becomes one or more [`Op`]s that read and write *registers*: scalar slices of
 //! [`BLOCK`] floats in a per-thread scratch buffer. Points are four registers (x, y, z, t);
-//! a colour is three consecutive registers. Registers 0 to 3 are the block's input points,
-//! read in place from the caller's slices (never copied into the scratch buffer).
+//! a colour is three consecutive registers. Registers 0 to 3 are the block's input points
+//! and register 4 ([`FOOTPRINT`]) their footprint widths, read in place from the caller's
+//! slices (never copied into the scratch buffer).
 //! Registers are assigned once (static single assignment), so every operation writes
 //! registers numbered above all that it reads; that is what lets [`Program::run`] borrow
 //! sources and destination without copying.
@@ -19,6 +20,70 @@ use proctex_textures::color_ramp::ColorRamp;
 
 /// Points per block (the register length).
 pub const BLOCK: usize = 256;
+
+/// The register of the input points' footprint widths ([`Footprint`]).
+pub const FOOTPRINT: u32 = 4;
+
+/// The first register a compiled program may write (the registers below it are inputs).
+pub const FIRST_FREE: u32 = 5;
+
+static ZEROS: [f32; BLOCK] = [0.0; BLOCK];
+
+/// The filter width of each evaluated point: the side of the box (in the input's units)
+/// that one sample stands for — one pixel step for a render, the ray differentials for a
+/// ray tracer. Nodes that filter (fractal sums, antialiased patterns) read it; with
+/// [`Footprint::Zero`] every node is point-sampled, as [`Program::eval_block`] evaluates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Footprint<'a> {
+    /// Point sampling.
+    Zero,
+    /// One width for every point (a flat render: the pixel step).
+    Uniform(f32),
+    /// A width per point (as long as the points).
+    PerPoint(&'a [f32]),
+}
+
+/// The per-octave fade of a fractal sum under a footprint (pbrt-v4's antialiased `FBm`):
+/// octave `i` with `cᵢ` cycles per footprint keeps the weight
+/// `gᵢ = smoothstep(0.3, 0.7, log₂(0.5 / cᵢ))` — 1 up to `cᵢ = 2^-1.3`, 0 from
+/// `cᵢ = 2^-0.7`, its Nyquist limit — and the rest of the octave is replaced by the
+/// source's mean: `vᵢ → gᵢ·vᵢ + (1 − gᵢ)·m` (for turbulence and the ridged multifractal,
+/// `|vᵢ|` and the mean of `|S|`). An octave with `gᵢ = 1` is used unchanged, so a zero
+/// footprint gives the point-sampled bits. Pharr, Jakob and Humphreys, *Physically Based
+/// Rendering* (3rd ed.), §10.6.3, the `FBm` and `Turbulence` that pbrt-v4 keeps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fade {
+    /// Per octave, its cycles per unit of footprint (`cᵢ = width · cycles[i]`).
+    pub cycles: Vec<f32>,
+    /// The value a faded octave tends to: the mean of the source (of `|S|` for turbulence
+    /// and ridged), measured when the program is compiled.
+    pub mean: f32,
+}
+
+impl Fade {
+    /// `gᵢ` for `c` cycles per footprint.
+    #[must_use]
+    pub fn weight(c: f32) -> f32 {
+        // log₂(0.5 / c) ≥ 0.7 ⇔ c ≤ 0.5 · 2^-0.7; ≤ 0.3 ⇔ c ≥ 0.5 · 2^-0.3.
+        const FULL: f32 = 0.307_786_6;
+        const NONE: f32 = 0.406_126_3;
+        let c = c.abs();
+        if c.is_nan() || c <= FULL {
+            1.0
+        } else if c >= NONE {
+            0.0
+        } else {
+            let s = (((0.5 / c).log2() - 0.3) / 0.4).clamp(0.0, 1.0);
+            s * s * (3.0 - 2.0 * s)
+        }
+    }
+}
+
+/// A pattern averaged over a box whose side varies per point.
+pub trait VaryingFilter: Send + Sync + std::fmt::Debug {
+    /// Writes the mean of the pattern over the box of side `widths[i]` centred on point `i`.
+    fn eval_widths(&self, p: Points<'_>, widths: &[f32], out: &mut [f32]);
+}
 
 /// A value register: `channels` consecutive scalar registers from `base`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -183,8 +248,27 @@ pub enum Op {
         octaves: Vec<Octave>,
         /// How they combine.
         kind: FractalKind,
+        /// The fade of its octaves under a footprint (`None`: never faded).
+        fade: Option<Fade>,
         /// Destination scalar register.
         dst: u32,
+    },
+    /// An antialiased pattern: `fixed` (the pattern at its own width `width`) under a zero
+    /// footprint, else `varying` over boxes of side `hypot(width, scale · footprint)`
+    /// (the two boxes convolved, matched in variance).
+    Filtered {
+        /// Points.
+        pts: PtReg,
+        /// Destination scalar register.
+        dst: u32,
+        /// The pattern at its fixed width.
+        fixed: SharedField,
+        /// The pattern at a width per point.
+        varying: Arc<dyn VaryingFilter>,
+        /// The pattern's own width.
+        width: f32,
+        /// Input footprint to width at `pts`.
+        scale: f32,
     },
     /// A colour ramp.
     Ramp {
@@ -233,6 +317,7 @@ fn reg(area: &[f32], r: u32, n: usize) -> &[f32] {
 #[derive(Clone, Copy)]
 struct Sources<'a> {
     input: Points<'a>,
+    widths: Option<&'a [f32]>,
     area: &'a [f32],
 }
 
@@ -243,6 +328,7 @@ impl<'a> Sources<'a> {
             1 => self.input.y,
             2 => self.input.z,
             3 => self.input.t,
+            FOOTPRINT => self.widths.unwrap_or(&ZEROS[..n]),
             _ => reg(self.area, r, n),
         }
     }
@@ -287,17 +373,41 @@ impl Program {
         }
     }
 
-    /// Evaluates a block of any length into `out`, `channels()` interleaved values per point.
+    /// Evaluates a block of any length into `out`, `channels()` interleaved values per point,
+    /// point-sampled ([`Footprint::Zero`]).
     pub fn eval_block(&self, p: Points<'_>, scratch: &mut Scratch, out: &mut [f32]) {
+        self.eval_block_with(p, Footprint::Zero, scratch, out);
+    }
+
+    /// Evaluates a block of any length into `out`, `channels()` interleaved values per point,
+    /// each point filtered over its footprint.
+    ///
+    /// # Panics
+    /// When `out` is not `points × channels` long, or a per-point footprint is not as long
+    /// as the points (programming errors).
+    pub fn eval_block_with(
+        &self,
+        p: Points<'_>,
+        footprint: Footprint<'_>,
+        scratch: &mut Scratch,
+        out: &mut [f32],
+    ) {
         let c = self.channels();
         assert_eq!(
             out.len(),
             p.len() * c,
             "output length differs from points × channels"
         );
+        if let Footprint::PerPoint(w) = footprint {
+            assert_eq!(w.len(), p.len(), "footprint length differs from points");
+        }
         if scratch.regs.len() < self.registers as usize * BLOCK {
             *scratch = self.scratch();
         }
+        let uniform = match footprint {
+            Footprint::Uniform(w) => [w; BLOCK],
+            _ => [0.0; BLOCK],
+        };
         let mut start = 0;
         while start < p.len() {
             let n = (p.len() - start).min(BLOCK);
@@ -307,7 +417,12 @@ impl Program {
                 &p.z[start..start + n],
                 &p.t[start..start + n],
             );
-            self.run(sub, &mut scratch.regs);
+            let widths = match footprint {
+                Footprint::Zero => None,
+                Footprint::Uniform(_) => Some(&uniform[..n]),
+                Footprint::PerPoint(w) => Some(&w[start..start + n]),
+            };
+            self.run(sub, widths, &mut scratch.regs);
             let dst = &mut out[start * c..(start + n) * c];
             if c == 1 {
                 dst.copy_from_slice(reg(&scratch.regs, self.result.base, n));
@@ -320,6 +435,57 @@ impl Program {
                 }
             }
             start += n;
+        }
+    }
+
+    /// Sets the mean each fading fractal sum tends to ([`Fade::mean`]): the program is run,
+    /// point-sampled, over one block of fixed points spread over `[0, 64)³` (the R₃
+    /// low-discrepancy sequence, Roberts 2018), and each fractal's octave values (their
+    /// absolute values for turbulence and ridged) are averaged over points and octaves.
+    pub(crate) fn measure_fades(&mut self) {
+        if !self
+            .ops
+            .iter()
+            .any(|op| matches!(op, Op::Fractal { fade: Some(_), .. }))
+        {
+            return;
+        }
+        const A: [f64; 3] = [
+            0.819_172_513_396_164_4,
+            0.671_043_606_703_789_2,
+            0.549_700_477_901_970_4,
+        ];
+        let coord = |k: usize, i: usize| (64.0 * ((0.5 + A[k] * i as f64) % 1.0)) as f32;
+        let xs: Vec<f32> = (0..BLOCK).map(|i| coord(0, i)).collect();
+        let ys: Vec<f32> = (0..BLOCK).map(|i| coord(1, i)).collect();
+        let zs: Vec<f32> = (0..BLOCK).map(|i| coord(2, i)).collect();
+        let ts = [0.0f32; BLOCK];
+        let mut regs = vec![0.0; self.registers as usize * BLOCK];
+        self.run(Points::new(&xs, &ys, &zs, &ts), None, &mut regs);
+        for op in &mut self.ops {
+            if let Op::Fractal {
+                values,
+                kind,
+                fade: Some(fade),
+                ..
+            } = op
+            {
+                let absolute = matches!(kind, FractalKind::Turbulence | FractalKind::Ridged { .. });
+                let (mut sum, mut count) = (0.0f64, 0u32);
+                for r in values.iter() {
+                    for &v in reg(&regs, *r, BLOCK) {
+                        if v.is_finite() {
+                            sum += f64::from(if absolute { v.abs() } else { v });
+                            count += 1;
+                        }
+                    }
+                }
+                fade.mean = if count == 0 {
+                    0.0
+                } else {
+                    (sum / f64::from(count)) as f32
+                };
+            }
         }
     }
 
@@ -336,7 +502,7 @@ impl Program {
         out
     }
 
-    fn run(&self, p: Points<'_>, regs: &mut [f32]) {
+    fn run(&self, p: Points<'_>, widths: Option<&[f32]>, regs: &mut [f32]) {
         let n = p.len();
         for op in &self.ops {
             // Every op writes registers above all it reads (SSA order), so split there.
@@ -344,7 +510,10 @@ impl Program {
                 Op::Affine { dst, .. } | Op::ScaleShift { dst, .. } | Op::Displace { dst, .. } => {
                     dst.0
                 }
-                Op::Field { dst, .. } | Op::Fractal { dst, .. } | Op::Custom { dst, .. } => *dst,
+                Op::Field { dst, .. }
+                | Op::Fractal { dst, .. }
+                | Op::Filtered { dst, .. }
+                | Op::Custom { dst, .. } => *dst,
                 Op::Const { dst, .. }
                 | Op::Map { dst, .. }
                 | Op::Zip { dst, .. }
@@ -352,7 +521,11 @@ impl Program {
                 | Op::Ramp { dst, .. } => dst.base,
             };
             let (area, dst) = regs.split_at_mut(first_dst as usize * BLOCK);
-            let src = Sources { input: p, area };
+            let src = Sources {
+                input: p,
+                widths,
+                area,
+            };
             let d = |k: usize| k * BLOCK..k * BLOCK + n;
             match op {
                 Op::Affine { src: s, m, .. } => {
@@ -402,6 +575,23 @@ impl Program {
                 Op::Field { pts: q, field, .. } => {
                     field.0.eval_block(src.pts(*q, n), &mut dst[d(0)])
                 }
+                Op::Filtered {
+                    pts: q,
+                    fixed,
+                    varying,
+                    width,
+                    scale,
+                    ..
+                } => match widths {
+                    None => fixed.0.eval_block(src.pts(*q, n), &mut dst[d(0)]),
+                    Some(w) => {
+                        let mut box_side = [0.0f32; BLOCK];
+                        for (b, &w) in box_side.iter_mut().zip(w) {
+                            *b = width.hypot(scale * w);
+                        }
+                        varying.eval_widths(src.pts(*q, n), &box_side[..n], &mut dst[d(0)]);
+                    }
+                },
                 Op::Const { dst: v, value } => {
                     for ch in 0..v.channels as usize {
                         dst[d(ch)].fill(value[ch]);
@@ -451,13 +641,34 @@ impl Program {
                     values,
                     octaves,
                     kind,
+                    fade,
                     ..
                 } => {
                     let mut states = [FractalState::<f32>::new(); BLOCK];
-                    for (r, oct) in values.iter().zip(octaves) {
+                    let fade = fade.as_ref().zip(widths);
+                    let absolute =
+                        matches!(kind, FractalKind::Turbulence | FractalKind::Ridged { .. });
+                    for (i, (r, oct)) in values.iter().zip(octaves).enumerate() {
                         let v = src.reg(*r, n);
-                        for (st, &x) in states.iter_mut().zip(v) {
-                            st.step(*kind, oct, x);
+                        match fade {
+                            None => {
+                                for (st, &x) in states.iter_mut().zip(v) {
+                                    st.step(*kind, oct, x);
+                                }
+                            }
+                            Some((f, w)) => {
+                                let cycles = f.cycles.get(i).copied().unwrap_or(0.0);
+                                for ((st, &x), &w) in states.iter_mut().zip(v).zip(w) {
+                                    let g = Fade::weight(w * cycles);
+                                    let x = if g == 1.0 {
+                                        x
+                                    } else {
+                                        let x = if absolute { x.abs() } else { x };
+                                        g * x + (1.0 - g) * f.mean
+                                    };
+                                    st.step(*kind, oct, x);
+                                }
+                            }
                         }
                     }
                     for (o, st) in dst[d(0)].iter_mut().zip(states) {

@@ -6,6 +6,24 @@ use proctex_textures::render::{
 };
 
 use crate::compile::CompiledOutput;
+use crate::program::Footprint;
+
+/// The footprint of one pixel of `spec`: the larger of its steps in x and y (domain units).
+#[must_use]
+pub fn pixel_footprint(spec: &RenderSpec) -> f32 {
+    let [x0, y0, x1, y1] = spec.window;
+    let dx = (x1 - x0).abs() / spec.width.max(1) as f32;
+    let dy = (y1 - y0).abs() / spec.height.max(1) as f32;
+    dx.max(dy)
+}
+
+fn footprint_of(spec: &RenderSpec, filtered: bool) -> Footprint<'static> {
+    if filtered {
+        Footprint::Uniform(pixel_footprint(spec))
+    } else {
+        Footprint::Zero
+    }
+}
 
 /// A rendered image: `width × height` pixels of `channels` linear floats, top row first.
 #[derive(Clone, Debug, PartialEq)]
@@ -20,14 +38,25 @@ pub struct Raster {
     pub data: Vec<f32>,
 }
 
-/// Renders `output` over `spec`'s window (the spec's `channels` is taken from the output).
-/// Raw values: no display mapping.
+/// Renders `output` over `spec`'s window (the spec's `channels` is taken from the output),
+/// point-sampled. Raw values: no display mapping.
 pub fn render(
     output: &CompiledOutput,
     spec: &RenderSpec,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Raster {
+    render_with(output, spec, false, progress)
+}
+
+/// [`render`], each pixel filtered over its footprint ([`pixel_footprint`]) when `filtered`.
+pub fn render_with(
+    output: &CompiledOutput,
+    spec: &RenderSpec,
+    filtered: bool,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Raster {
     let p = &output.program;
+    let fp = footprint_of(spec, filtered);
     let spec = RenderSpec {
         channels: p.channels(),
         ..*spec
@@ -35,7 +64,7 @@ pub fn render(
     let data = render_tiles(
         &spec,
         || p.scratch(),
-        |scratch, pts: Points<'_>, out: &mut [f32]| p.eval_block(pts, scratch, out),
+        |scratch, pts: Points<'_>, out: &mut [f32]| p.eval_block_with(pts, fp, scratch, out),
         progress,
     );
     Raster {
@@ -56,7 +85,21 @@ pub fn render_rows(
     out: &mut [f32],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) {
+    render_rows_with(output, spec, false, first_row, out, progress);
+}
+
+/// [`render_rows`], each pixel filtered over its footprint when `filtered` (the pixels of
+/// [`render_with`]).
+pub fn render_rows_with(
+    output: &CompiledOutput,
+    spec: &RenderSpec,
+    filtered: bool,
+    first_row: usize,
+    out: &mut [f32],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) {
     let p = &output.program;
+    let fp = footprint_of(spec, filtered);
     let spec = RenderSpec {
         channels: p.channels(),
         ..*spec
@@ -66,7 +109,7 @@ pub fn render_rows(
         first_row,
         out,
         || p.scratch(),
-        |scratch, pts: Points<'_>, out: &mut [f32]| p.eval_block(pts, scratch, out),
+        |scratch, pts: Points<'_>, out: &mut [f32]| p.eval_block_with(pts, fp, scratch, out),
         progress,
     );
 }

@@ -36,8 +36,14 @@
 //! ([`GraphMaterial::with_placement`]; exact for rotations, translations and uniform
 //! scales, and the identity when no placement is given).
 //!
-//! The graph programs take no footprint, so the material is point-sampled; the renderer's
-//! supersampling is the antialiasing.
+//! # Footprints
+//! Point-sampled by default (the renderer's supersampling is the antialiasing). With
+//! [`GraphMaterial::with_footprint`] each evaluation carries its filter width, the side of
+//! the box one camera sample covers on the texture: from the ray differentials `∂p/∂x`,
+//! `∂p/∂y` of the hit, `w = max(|∂q/∂x|, |∂q/∂y|)` with `q` the graph point — the
+//! object-space point for `solid`, `(u, v)` through the mapping's Jacobian otherwise
+//! (pbrt-v4 §10.1). The graph's fractal sums then fade their octaves above the Nyquist
+//! limit of `w` and its antialiased patterns widen their box to it.
 //!
 //! # Evaluation
 //! Each output's program runs through `Program::eval_block` on a one-point block (three
@@ -64,13 +70,14 @@ use std::fmt;
 use std::str::FromStr;
 
 use proctex_fields::Points;
-use proctex_graph::program::{Program, Scratch};
+use proctex_graph::program::{Footprint, Program, Scratch};
 use proctex_graph::{CompiledOutput, Graph, Role};
 use proctex_render::{ShadingContext, SurfaceSample, SurfaceShader, Transform, Vec3};
+use proctex_tables::Footprint as Footprint2;
 use proctex_textures::context::TextureEvalContext;
 use proctex_textures::mapping::{
-    CylindricalMapping, Mapping2D, PlanarMapping, SphericalMapping, Transform as TexTransform,
-    TriplanarMapping,
+    CylindricalMapping, Mapping2D, PlanarMapping, SphericalMapping, TexCoord2D,
+    Transform as TexTransform, TriplanarMapping,
 };
 
 /// `kD` when the graph has no `kd` output.
@@ -187,6 +194,7 @@ pub struct GraphMaterial {
     bump: f64,
     time: f32,
     placement: Transform,
+    footprint: bool,
 }
 
 thread_local! {
@@ -194,8 +202,9 @@ thread_local! {
     static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
 }
 
-/// Evaluates `program` at `n ≤ 3` points into `out` (`n × channels` values).
-fn eval(program: &Program, pts: &[[f32; 4]], out: &mut [f32]) {
+/// Evaluates `program` at `n ≤ 3` points into `out` (`n × channels` values), filtered
+/// over `widths` when given.
+fn eval(program: &Program, pts: &[[f32; 4]], widths: Option<&[f32; 3]>, out: &mut [f32]) {
     let n = pts.len().min(3);
     let mut xs = [0.0f32; 3];
     let mut ys = [0.0f32; 3];
@@ -209,10 +218,14 @@ fn eval(program: &Program, pts: &[[f32; 4]], out: &mut [f32]) {
     }
     let points = Points::new(&xs[..n], &ys[..n], &zs[..n], &ts[..n]);
     let out = &mut out[..n * program.channels()];
+    let fp = match widths {
+        Some(w) => Footprint::PerPoint(&w[..n]),
+        None => Footprint::Zero,
+    };
     SCRATCH.with(|s| match s.try_borrow_mut() {
-        Ok(mut scratch) => program.eval_block(points, &mut scratch, out),
+        Ok(mut scratch) => program.eval_block_with(points, fp, &mut scratch, out),
         // Re-entered on this thread (never in the renderer): use a scratch of its own.
-        Err(_) => program.eval_block(points, &mut program.scratch(), out),
+        Err(_) => program.eval_block_with(points, fp, &mut program.scratch(), out),
     });
 }
 
@@ -262,6 +275,7 @@ impl GraphMaterial {
             bump: DEFAULT_BUMP,
             time: 0.0,
             placement: Transform::IDENTITY,
+            footprint: false,
         })
     }
 
@@ -299,6 +313,14 @@ impl GraphMaterial {
         self
     }
 
+    /// The same material filtered over each camera sample's footprint (see the
+    /// [module docs](self)) when `on`; point-sampled otherwise (the default).
+    #[must_use]
+    pub fn with_footprint(mut self, on: bool) -> Self {
+        self.footprint = on;
+        self
+    }
+
     /// The mapping in use.
     #[must_use]
     pub fn mapping(&self) -> MaterialMapping {
@@ -311,60 +333,80 @@ impl GraphMaterial {
         self.height.is_some() && self.bump != 0.0
     }
 
-    /// The graph points for a hit and their weights: one point with weight 1, or three
-    /// for triplanar. Returns the number of points used.
-    fn points(&self, ctx: &ShadingContext) -> ([[f32; 4]; 3], [f32; 3], usize) {
+    /// The graph points for a hit, their weights and their footprint widths: one point
+    /// with weight 1, or three for triplanar. Returns the number of points used.
+    fn points(&self, ctx: &ShadingContext) -> Sampled {
         let t = self.time;
         let p = v3(ctx.p_object);
-        let one = |uv: [f32; 2]| {
-            (
-                [[uv[0], uv[1], 0.0, t], [0.0; 4], [0.0; 4]],
-                [1.0, 0.0, 0.0],
-                1,
-            )
+        // The screen derivatives of the object-space point (rotations and translations keep
+        // lengths; the placement's inverse undoes a scale).
+        let dpdx = v3(self.placement.inv_vector(ctx.dpdx));
+        let dpdy = v3(self.placement.inv_vector(ctx.dpdy));
+        let uv_width = |f: &Footprint2| f32::hypot(f.dudx, f.dvdx).max(f32::hypot(f.dudy, f.dvdy));
+        let one = |tc: TexCoord2D| Sampled {
+            pts: [[tc.uv[0], tc.uv[1], 0.0, t], [0.0; 4], [0.0; 4]],
+            weights: [1.0, 0.0, 0.0],
+            widths: [uv_width(&tc.footprint), 0.0, 0.0],
+            n: 1,
         };
-        let tctx = TextureEvalContext::at_point(p, v3(ctx.n_shading));
+        let mut tctx = TextureEvalContext::at_point(p, v3(ctx.n_shading));
+        tctx.dpdx = dpdx;
+        tctx.dpdy = dpdy;
         match self.mapping {
-            MaterialMapping::Solid => (
-                [[p[0], p[1], p[2], t], [0.0; 4], [0.0; 4]],
-                [1.0, 0.0, 0.0],
-                1,
-            ),
-            MaterialMapping::Uv => one([ctx.uv[0] as f32, ctx.uv[1] as f32]),
+            MaterialMapping::Solid => Sampled {
+                pts: [[p[0], p[1], p[2], t], [0.0; 4], [0.0; 4]],
+                weights: [1.0, 0.0, 0.0],
+                widths: [length(dpdx).max(length(dpdy)), 0.0, 0.0],
+                n: 1,
+            },
+            MaterialMapping::Uv => one(TexCoord2D {
+                uv: [ctx.uv[0] as f32, ctx.uv[1] as f32],
+                footprint: Footprint2 {
+                    dudx: ctx.dudx as f32,
+                    dvdx: ctx.dvdx as f32,
+                    dudy: ctx.dudy as f32,
+                    dvdy: ctx.dvdy as f32,
+                },
+            }),
             MaterialMapping::Planar => {
-                one(
-                    PlanarMapping::new([0.5, 0.0, 0.0], [0.0, 0.5, 0.0], 0.5, 0.5)
-                        .map(&tctx)
-                        .uv,
-                )
+                one(PlanarMapping::new([0.5, 0.0, 0.0], [0.0, 0.5, 0.0], 0.5, 0.5).map(&tctx))
             }
-            MaterialMapping::Spherical => one(SphericalMapping::default().map(&tctx).uv),
+            MaterialMapping::Spherical => one(SphericalMapping::default().map(&tctx)),
             MaterialMapping::Cylindrical => {
                 let to_local = TexTransform::translate([0.0, 1.0, 0.0])
                     .then(&TexTransform::scale([1.0, 0.5, 1.0]));
-                one(CylindricalMapping::new(to_local).map(&tctx).uv)
+                one(CylindricalMapping::new(to_local).map(&tctx))
             }
             MaterialMapping::Triplanar => {
                 let n = self.placement.inv_vector(ctx.n_shading);
-                let tctx = TextureEvalContext::at_point(p, v3(n));
+                let mut tctx = TextureEvalContext::at_point(p, v3(n));
+                tctx.dpdx = dpdx;
+                tctx.dpdy = dpdy;
                 let three = TriplanarMapping::default().map3(&tctx);
-                let mut pts = [[0.0f32; 4]; 3];
-                let mut w = [0.0f32; 3];
+                let mut s = Sampled {
+                    pts: [[0.0f32; 4]; 3],
+                    weights: [0.0; 3],
+                    widths: [0.0; 3],
+                    n: 3,
+                };
                 for (k, (tc, wk)) in three.iter().enumerate() {
-                    pts[k] = [tc.uv[0], tc.uv[1], 0.0, t];
-                    w[k] = *wk;
+                    s.pts[k] = [tc.uv[0], tc.uv[1], 0.0, t];
+                    s.weights[k] = *wk;
+                    s.widths[k] = uv_width(&tc.footprint);
                 }
-                (pts, w, 3)
+                s
             }
         }
     }
 
     /// `program`'s value(s) at the hit, blended over the mapping's points; `channels` must
     /// be the program's channel count (1 or 3).
-    fn value(&self, program: &Program, pts: &[[f32; 4]; 3], w: &[f32; 3], n: usize) -> [f32; 3] {
+    fn value(&self, program: &Program, s: &Sampled) -> [f32; 3] {
+        let (w, n) = (&s.weights, s.n);
         let c = program.channels().min(3);
         let mut raw = [0.0f32; 9];
-        eval(program, &pts[..n], &mut raw);
+        let widths = self.footprint.then_some(&s.widths);
+        eval(program, &s.pts[..n], widths, &mut raw);
         if n == 1 {
             return [raw[0], raw[1.min(c - 1)], raw[2.min(c - 1)]];
         }
@@ -377,16 +419,22 @@ impl GraphMaterial {
         out
     }
 
-    fn scalar(
-        &self,
-        program: &Option<Program>,
-        pts: &[[f32; 4]; 3],
-        w: &[f32; 3],
-        n: usize,
-    ) -> Option<f64> {
+    fn scalar(&self, program: &Option<Program>, s: &Sampled) -> Option<f64> {
         let p = program.as_ref()?;
-        Some(f64::from(self.value(p, pts, w, n)[0]))
+        Some(f64::from(self.value(p, s)[0]))
     }
+}
+
+/// The graph points of one hit.
+struct Sampled {
+    pts: [[f32; 4]; 3],
+    weights: [f32; 3],
+    widths: [f32; 3],
+    n: usize,
+}
+
+fn length(v: [f32; 3]) -> f32 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
 fn finite_or(v: Option<f64>, default: f64) -> f64 {
@@ -398,8 +446,8 @@ fn finite_or(v: Option<f64>, default: f64) -> f64 {
 
 impl SurfaceShader for GraphMaterial {
     fn shade(&self, ctx: &ShadingContext) -> SurfaceSample {
-        let (pts, w, n) = self.points(ctx);
-        let c = self.value(&self.colour.program, &pts, &w, n);
+        let s = self.points(ctx);
+        let c = self.value(&self.colour.program, &s);
         let colour = if self.colour.program.channels() == 1 {
             let v = f64::from(c[0]);
             let g = match self.colour.range {
@@ -423,9 +471,9 @@ impl SurfaceShader for GraphMaterial {
             };
             Vec3::new(ch(c[0]), ch(c[1]), ch(c[2]))
         };
-        let kd = finite_or(self.scalar(&self.kd, &pts, &w, n), DEFAULT_KD).max(0.0);
-        let ks = finite_or(self.scalar(&self.ks, &pts, &w, n), DEFAULT_KS).max(0.0);
-        let h = finite_or(self.scalar(&self.h, &pts, &w, n), DEFAULT_H).clamp(1.0, 1e4);
+        let kd = finite_or(self.scalar(&self.kd, &s), DEFAULT_KD).max(0.0);
+        let ks = finite_or(self.scalar(&self.ks, &s), DEFAULT_KS).max(0.0);
+        let h = finite_or(self.scalar(&self.h, &s), DEFAULT_H).clamp(1.0, 1e4);
         SurfaceSample::new(colour, kd, ks, h)
     }
 
@@ -433,8 +481,8 @@ impl SurfaceShader for GraphMaterial {
         if !self.has_bump() {
             return None;
         }
-        let (pts, w, n) = self.points(ctx);
-        let b = self.scalar(&self.height, &pts, &w, n)?;
+        let s = self.points(ctx);
+        let b = self.scalar(&self.height, &s)?;
         let b = self.bump * b;
         Some(if b.is_finite() { b } else { 0.0 })
     }

@@ -3,7 +3,10 @@
 use std::fmt;
 use std::path::Path;
 
-use proctex_graph::render::{render, render_rows, to_display, to_display_slice, Raster};
+use proctex_graph::program::Footprint;
+use proctex_graph::render::{
+    pixel_footprint, render_rows_with, render_with, to_display, to_display_slice, Raster,
+};
 use proctex_graph::{CompiledOutput, GraphError};
 use proctex_tables::color_space::ColorSpace;
 use proctex_tables::write::{
@@ -75,6 +78,10 @@ pub struct RenderOptions {
     /// The domain window `[x0, y0, x1, y1]` the image covers (x to the right, y up; row 0
     /// at `y1`): the unit square by default.
     pub window: [f32; 4],
+    /// Filter each pixel over its footprint (the pixel step): fractal sums fade the
+    /// octaves above its Nyquist limit and the antialiased patterns widen their box.
+    /// Off by default: point sampling.
+    pub footprint: bool,
 }
 
 impl Default for RenderOptions {
@@ -88,6 +95,7 @@ impl Default for RenderOptions {
             t: 0.0,
             depth: Depth::Eight,
             window: [0.0, 0.0, 1.0, 1.0],
+            footprint: false,
         }
     }
 }
@@ -245,7 +253,9 @@ pub fn render_output(
         window: opts.window,
         ..RenderSpec::new(opts.width, opts.height, output.program.channels())
     };
-    with_threads(opts.threads, || render(output, &spec, progress))
+    with_threads(opts.threads, || {
+        render_with(output, &spec, opts.footprint, progress)
+    })
 }
 
 /// Checks, before any work, that `path` can be written: a supported extension and an
@@ -369,6 +379,11 @@ pub fn render_rect(
         window: opts.window,
         ..RenderSpec::new(opts.width, opts.height, channels)
     };
+    let fp = if opts.footprint {
+        Footprint::Uniform(pixel_footprint(&spec))
+    } else {
+        Footprint::Zero
+    };
     let mut data = vec![0.0f32; w * h * channels];
     let work = || {
         data.par_chunks_mut(w * channels).enumerate().for_each_init(
@@ -386,7 +401,7 @@ pub fn render_rect(
                     }
                 }
                 let p = proctex_fields::Points::new(&pts[0], &pts[1], &pts[2], &pts[3]);
-                output.program.eval_block(p, scratch, row);
+                output.program.eval_block_with(p, fp, scratch, row);
             },
         );
     };
@@ -436,7 +451,7 @@ pub fn render_output_until(
         if let Some(s) = stop() {
             return Ok(Err(s));
         }
-        render_rows(output, &spec, k * rows, band, &|_, _| {});
+        render_rows_with(output, &spec, opts.footprint, k * rows, band, &|_, _| {});
     }
     Ok(Ok(Raster {
         width: opts.width,
@@ -510,7 +525,7 @@ pub fn render_to_png_bands(
             space,
             rows,
             |y, band| {
-                render_rows(output, &spec, y, band, &|_, _| {});
+                render_rows_with(output, &spec, opts.footprint, y, band, &|_, _| {});
                 to_display_slice(output, channels, band);
                 progress(
                     (y + band.len() / (opts.width * channels)).min(height),

@@ -105,6 +105,11 @@ pub enum PreviewObject {
     /// A 2 × 2 square card (object space: `x, z ∈ [−1, 1]`, `y = 0`, uv `((1 + x)/2,
     /// (1 − z)/2)`), turned 70° about x to face the camera.
     Plane,
+    /// The ground itself: the scene's floor `y = −1` carries the material and no object
+    /// stands on it, so the texture recedes to the horizon (object space: the floor scaled
+    /// by 4, uv `(x/4, −z/4)` of the world point: one unit square of the texture per 4 × 4
+    /// world units).
+    Ground,
     /// The render crate's preview cube (edge 1.3, turned).
     Box,
     /// The render crate's preview torus.
@@ -114,7 +119,8 @@ pub enum PreviewObject {
 }
 
 impl PreviewObject {
-    /// Parses `sphere`, `plane`, `box`, `torus` or the path of an OBJ file (loaded).
+    /// Parses `sphere`, `plane`, `ground`, `box`, `torus` or the path of an OBJ file
+    /// (loaded).
     ///
     /// # Errors
     /// [`PreviewError::Obj`] for an unreadable or invalid OBJ file,
@@ -123,6 +129,7 @@ impl PreviewObject {
         Ok(match arg {
             "sphere" => PreviewObject::Sphere,
             "plane" => PreviewObject::Plane,
+            "ground" => PreviewObject::Ground,
             "box" => PreviewObject::Box,
             "torus" => PreviewObject::Torus,
             _ if arg.to_ascii_lowercase().ends_with(".obj") || Path::new(arg).is_file() => {
@@ -134,7 +141,7 @@ impl PreviewObject {
             }
             _ => {
                 return Err(PreviewError::Object(format!(
-                    "unknown object '{arg}' (valid: sphere, plane, box, torus, or an .obj file)"
+                    "unknown object '{arg}' (valid: sphere, plane, ground, box, torus, or an .obj file)"
                 )))
             }
         })
@@ -228,7 +235,7 @@ pub fn graph_preview_scene_turned(
 ) -> Scene {
     let placeholder: Arc<dyn SurfaceShader> = Arc::new(Phong::new(Vec3::ONE, 1.0, 0.0, 1.0));
     let kind = match object {
-        PreviewObject::Sphere | PreviewObject::Plane => ObjectKind::Sphere,
+        PreviewObject::Sphere | PreviewObject::Plane | PreviewObject::Ground => ObjectKind::Sphere,
         PreviewObject::Box => ObjectKind::Cube,
         PreviewObject::Torus => ObjectKind::Torus,
         PreviewObject::Mesh(m) => ObjectKind::Mesh(m.clone()),
@@ -239,6 +246,15 @@ pub fn graph_preview_scene_turned(
             Shape::Mesh(Arc::new(card())),
             Transform::rotate_axis(0, 70.0),
         ),
+        PreviewObject::Ground => {
+            // The floor takes the material's place; the ball goes.
+            scene.objects.truncate(1);
+            (
+                Shape::Plane,
+                Transform::translate(Vec3::new(0.0, -1.0, 0.0))
+                    .then_after(&Transform::scale(Vec3::splat(4.0)).unwrap_or(Transform::IDENTITY)),
+            )
+        }
         _ => (
             scene.objects[0].shape().clone(),
             *scene.objects[0].transform(),

@@ -40,6 +40,8 @@ pub struct ZarrJob {
     pub z: f32,
     /// Worker threads per chunk (`None`: all cores).
     pub threads: Option<usize>,
+    /// Filter each pixel over its footprint ([`RenderOptions::footprint`]).
+    pub footprint: bool,
 }
 
 fn zerr(e: impl std::fmt::Display) -> Error {
@@ -76,6 +78,7 @@ fn array_for(
         "t": job.t,
         "z": job.z,
         "chunk": job.chunk,
+        "footprint": job.footprint,
     }});
     ArrayBuilder::new(shape, chunks, zarrs::array::data_type::float32(), f32::NAN)
         .dimension_names(names.into())
@@ -135,6 +138,7 @@ pub fn render_shard(
         t: job.t,
         z: job.z,
         threads: job.threads,
+        footprint: job.footprint,
         ..RenderOptions::default()
     };
     let c = output.program.channels() as u64;

@@ -452,3 +452,71 @@ fn plane_card_with_uv_mapping_shows_the_unit_square() {
     }
     assert!(checked >= 20, "only {checked} pixels checked");
 }
+
+#[test]
+fn a_material_footprint_from_ray_differentials_filters_and_zero_is_point_sampling() {
+    let checker = graph(
+        "format = \"proctex/1\"\n[nodes.c]\ntype = \"checker_aa\"\nfrequency = 8.0\n[outputs.color]\nnode = \"c\"\n",
+    );
+    let m = GraphMaterial::new(&checker).unwrap();
+    let filtered = m.clone().with_footprint(true);
+    for k in 0..50 {
+        let p = Vec3::new(0.013 * k as f64, 0.37 + 0.007 * k as f64, 0.2);
+        let mut ctx = ShadingContext::at_point(p, Vec3::new(0.0, 0.0, 1.0));
+        // No differentials: a zero footprint, the point-sampled colour bit for bit.
+        assert_eq!(m.shade(&ctx).colour, filtered.shade(&ctx).colour);
+        // One whole checker period (two squares of 1/8) along both axes: mid grey.
+        ctx.dpdx = Vec3::new(0.25, 0.0, 0.0);
+        ctx.dpdy = Vec3::new(0.0, 0.25, 0.0);
+        let c = filtered.shade(&ctx).colour;
+        assert!((c.x - 0.5).abs() < 1e-5, "{c:?}");
+        let point = m.shade(&ctx).colour.x;
+        assert!(
+            point == 0.0 || point == 1.0,
+            "point sampling ignores it: {point}"
+        );
+    }
+}
+
+#[test]
+fn the_receding_ground_loses_its_far_aliasing_under_footprints_and_keeps_near_rows() {
+    let settings = PreviewSettings {
+        width: 160,
+        height: 100,
+        spp: 1,
+        unlit: true,
+        ..PreviewSettings::default()
+    };
+    // Turbulence whose finest octave has 1.5 · 2³ = 12 cycles per texture unit.
+    let turbulence = graph(
+        "format = \"proctex/1\"\n[nodes.t]\ntype = \"fractal\"\nkind = \"turbulence\"\nsource = { type = \"perlin\", frequency = 1.5 }\noctaves = 4\n[outputs.color]\nnode = \"t\"\nrange = [0.0, 0.6]\n",
+    );
+    let m = GraphMaterial::new(&turbulence)
+        .unwrap()
+        .with_mapping(MaterialMapping::Uv);
+    let point = render_preview(&m, &PreviewObject::Ground, &settings, None).unwrap();
+    let filtered = render_preview(
+        &m.clone().with_footprint(true),
+        &PreviewObject::Ground,
+        &settings,
+        None,
+    )
+    .unwrap();
+    let row = |img: &[f32], r: usize| -> f64 {
+        // Mean squared difference of horizontal neighbours (green channel) along row r.
+        let g: Vec<f64> = (0..160)
+            .map(|i| f64::from(img[(r * 160 + i) * 3 + 1]))
+            .collect();
+        g.windows(2).map(|w| (w[1] - w[0]).powi(2)).sum::<f64>() / 159.0
+    };
+    // Rows 12–20 lie just below the horizon: dozens of texture units per pixel.
+    let (ep, ef): (f64, f64) = (12..20)
+        .map(|r| (row(&point.rgb, r), row(&filtered.rgb, r)))
+        .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+    assert!(ef < 0.01 * ep, "far rows: {ep} point, {ef} filtered");
+    // The bottom rows resolve every octave (a pixel spans under 0.1 of a cycle of the
+    // finest): their pixels keep their bits.
+    let near = 80 * 160 * 3..point.rgb.len();
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&point.rgb[near.clone()]), bits(&filtered.rgb[near]));
+}

@@ -1,15 +1,20 @@
-//! Antialiased patterns (proctex_fields::patterns): each evaluated as the mean over a box
-//! footprint of side `footprint` (texture units); 0 gives the exact point value. The graph
-//! has no per-sample footprint yet, so the width is a fixed parameter.
+//! Antialiased patterns (proctex_fields::patterns): each evaluated as the mean over a box.
+//! Point-sampled, the box has the side of the `footprint` parameter (texture units; 0 gives
+//! the exact point value); under an evaluation footprint (a render's pixel, a ray's
+//! differentials) its side is `hypot(footprint, w)` with `w` the footprint at the node's
+//! points — the two boxes convolved, matched in variance.
+
+use std::sync::Arc;
 
 use proctex_fields::patterns::{
-    Bricks, Dots, Filtered, FilteredChecker, FilteredStripes, LinearGradient, RadialGradient,
-    SphericalGradient, Star,
+    run_filtered, Bricks, Dots, Filtered, FilteredChecker, FilteredPattern, FilteredStripes,
+    LinearGradient, RadialGradient, SphericalGradient, Star,
 };
+use proctex_fields::Points;
 
 use crate::compile::NodeCtx;
 use crate::error::GraphError;
-use crate::program::ValReg;
+use crate::program::{ValReg, VaryingFilter};
 use crate::registry::{NodeSpec, OutputRule, ParamSpec, RangeRule};
 
 const FOOTPRINT: ParamSpec = ParamSpec::number(
@@ -17,7 +22,8 @@ const FOOTPRINT: ParamSpec = ParamSpec::number(
     0.0,
     1.0e6,
     0.0,
-    "box filter width in texture units (0: point sampling)",
+    "box filter width in texture units (0: point sampling); a render or preview with \
+     footprints widens it to hypot(footprint, pixel footprint)",
 );
 
 const SAMPLES: ParamSpec = ParamSpec::integer(
@@ -30,10 +36,21 @@ const SAMPLES: ParamSpec = ParamSpec::integer(
 
 fn filtered<P>(ctx: &mut NodeCtx<'_, '_>, pattern: P) -> Result<ValReg, GraphError>
 where
-    P: proctex_fields::patterns::FilteredPattern + 'static,
+    P: FilteredPattern + Clone + std::fmt::Debug + 'static,
 {
     let width = ctx.number("footprint")?;
-    Ok(ctx.field(Filtered { pattern, width }))
+    let varying = Arc::new(PerPoint(pattern.clone()));
+    Ok(ctx.filtered(Filtered { pattern, width }, varying, width))
+}
+
+/// A pattern filtered over a box of its own side per point ([`run_filtered`]).
+#[derive(Debug)]
+struct PerPoint<P>(P);
+
+impl<P: FilteredPattern + std::fmt::Debug> VaryingFilter for PerPoint<P> {
+    fn eval_widths(&self, p: Points<'_>, widths: &[f32], out: &mut [f32]) {
+        run_filtered(&self.0, p, widths, out);
+    }
 }
 
 fn samples(ctx: &NodeCtx<'_, '_>) -> Result<usize, GraphError> {

@@ -4,7 +4,7 @@ use proctex_fields::fractal::{FractalKind, FractalParams};
 
 use crate::compile::NodeCtx;
 use crate::error::GraphError;
-use crate::program::{Op, ValReg};
+use crate::program::{Fade, Op, PtReg, ValReg};
 use crate::registry::{
     DefaultValue as D, InputType, NodeSpec, OutputRule, ParamKind as K, ParamSpec, RangeRule,
 };
@@ -16,7 +16,11 @@ pub(crate) static FRACTAL: NodeSpec = NodeSpec {
     doc: "N(p) = Σᵢ aᵢ·S(fᵢ·p + dᵢ) (fbm) or Σᵢ aᵢ·|S(fᵢ·p + dᵢ)| (turbulence), \
           fᵢ = frequency·lacunarityⁱ, aᵢ = gainⁱ, drift dᵢ per octave (Musgrave, Texturing and Modeling ch. 16); \
           with normalize the sum is divided by Σ aᵢ. Perlin 1985; Musgrave, Texturing and \
-          Modeling ch. 16. The source is any scalar subgraph, evaluated once per octave.",
+          Modeling ch. 16. The source is any scalar subgraph, evaluated once per octave. \
+          Under a footprint w (a render or preview with footprints) octave i with cᵢ cycles \
+          per footprint keeps the weight smoothstep(0.3, 0.7, log₂(0.5/cᵢ)) and tends to the \
+          source's mean (of |S| for turbulence and ridged) above its Nyquist limit \
+          (pbrt 3rd ed. §10.6.3).",
     params: &[
         ParamSpec {
             name: "source",
@@ -108,6 +112,7 @@ fn compile_fractal(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
     let base = ctx.number("frequency")?;
     let octaves = params.schedule();
     let mut values = Vec::with_capacity(octaves.len());
+    let mut points = Vec::with_capacity(octaves.len());
     for o in &octaves {
         let dst = ctx.alloc_points();
         let src = ctx.points();
@@ -118,13 +123,35 @@ fn compile_fractal(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
             shift: o.drift,
         });
         values.push(ctx.input_at("source", dst)?.base);
+        points.push(dst);
     }
+    let fade = fade_of(ctx, &values, &points);
     let dst = ctx.alloc(1);
     ctx.emit(Op::Fractal {
         values,
         octaves,
         kind,
+        fade: Some(fade),
         dst: dst.base,
     });
     Ok(dst)
+}
+
+/// The footprint fade of a fractal sum whose octave `i` is `values[i]` at `points[i]`:
+/// each octave's cycles per unit of footprint are its value's known highest frequency, else
+/// one cycle per unit at its points (a source of unit frequency). The mean is measured
+/// once the program is complete.
+pub(crate) fn fade_of(ctx: &NodeCtx<'_, '_>, values: &[u32], points: &[PtReg]) -> Fade {
+    let cycles = values
+        .iter()
+        .zip(points)
+        .map(|(&v, &p)| {
+            ctx.detail(ValReg {
+                base: v,
+                channels: 1,
+            })
+            .unwrap_or_else(|| ctx.footprint_scale_at(p))
+        })
+        .collect();
+    Fade { cycles, mean: 0.0 }
 }

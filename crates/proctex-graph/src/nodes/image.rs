@@ -1,13 +1,15 @@
 //! Tables: an image file sampled as a texture.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use proctex_tables::load::{load_table, LoadOptions};
-use proctex_tables::{ColorSpace, Interpolation, TableSampler, Wrap, WrapMode};
+use proctex_tables::{
+    ColorSpace, Footprint, Interpolation, MipMap, Table, TableSampler, Wrap, WrapMode,
+};
 
 use crate::compile::NodeCtx;
 use crate::error::{ErrorKind, GraphError};
-use crate::program::{BlockOp, Op, ValReg};
+use crate::program::{BlockOp, Op, ValReg, FOOTPRINT};
 use crate::registry::{
     DefaultValue as D, NodeSpec, OutputRule, ParamKind as K, ParamSpec, RangeRule,
 };
@@ -21,7 +23,9 @@ pub(crate) static IMAGE: NodeSpec = NodeSpec {
     doc: "colour(p) = interpolate(table, u = x, v = y); texel (i, j) is centred at \
           ((i + 0.5)/W, (j + 0.5)/H), v = 0 at the bottom row. 8-bit colour images are \
           decoded from sRGB unless color_space says otherwise; grey images give grey colours. \
-          The path is relative to the working directory. See docs/tables.md.",
+          The path is relative to the working directory. Under a footprint wider than a \
+          texel the lookup is trilinear in the table's mip-map (Williams 1983), level \
+          log₂ of the footprint in texels. See docs/tables.md.",
     params: &[
         ParamSpec {
             name: "path",
@@ -107,27 +111,46 @@ fn compile_image(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
             .node(ctx.name())
             .key("path")
     })?;
-    let sampler = TableSampler::new(table, interpolation, WrapMode { u, v });
+    let wrap = WrapMode { u, v };
+    let texels = table.width().max(table.height()) as f32;
+    let sampler = TableSampler::new(table.clone(), interpolation, wrap);
     let pts = ctx.points();
+    let scale = ctx.footprint_scale_at(pts);
     let dst = ctx.alloc(3);
     ctx.emit(Op::Custom {
-        inputs: vec![pts.0, pts.0 + 1],
+        inputs: vec![pts.0, pts.0 + 1, FOOTPRINT],
         dst: dst.base,
         outputs: 3,
-        op: Arc::new(ImageOp { sampler }),
+        op: Arc::new(ImageOp {
+            sampler,
+            source: table,
+            wrap,
+            mip: OnceLock::new(),
+            texels,
+            scale,
+        }),
     });
     Ok(dst)
 }
 
-/// Samples the table at `(u, v) = (x, y)` into three colour registers (grey broadcast).
+/// Samples the table at `(u, v) = (x, y)` into three colour registers (grey broadcast):
+/// with the node's interpolation where the footprint is at most a texel, trilinear in the
+/// mip-map (built on first use) where it is wider.
 #[derive(Debug)]
 struct ImageOp {
     sampler: TableSampler,
+    source: Table,
+    wrap: WrapMode,
+    mip: OnceLock<MipMap>,
+    /// The larger side of the table in texels.
+    texels: f32,
+    /// Input footprint to uv units at the node's points.
+    scale: f32,
 }
 
 impl BlockOp for ImageOp {
     fn run(&self, inputs: &[&[f32]], outputs: &mut [&mut [f32]]) {
-        let (xs, ys) = (inputs[0], inputs[1]);
+        let (xs, ys, ws) = (inputs[0], inputs[1], inputs[2]);
         // Grey (and grey + alpha) images give grey colours.
         let map: [usize; 3] = if self.sampler.channels() < 3 {
             [0, 0, 0]
@@ -135,7 +158,15 @@ impl BlockOp for ImageOp {
             [0, 1, 2]
         };
         for i in 0..xs.len().min(ys.len()) {
-            let s = self.sampler.eval(xs[i], ys[i]);
+            let w = ws.get(i).map_or(0.0, |w| (w * self.scale).abs());
+            let s = if w * self.texels > 1.0 {
+                let mip = self
+                    .mip
+                    .get_or_init(|| MipMap::new(self.source.clone(), self.wrap));
+                mip.trilinear(xs[i], ys[i], Footprint::isotropic(w))
+            } else {
+                self.sampler.eval(xs[i], ys[i])
+            };
             for (c, out) in outputs.iter_mut().enumerate().take(3) {
                 out[i] = s[map[c]];
             }

@@ -270,7 +270,9 @@ fn compile_wood(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
 fn noise(ctx: &mut NodeCtx<'_, '_>, k: u32, frequency: f32, pts: PtReg) -> ValReg {
     let seed = ctx.seed().wrapping_add(k.wrapping_mul(0x9e37_79b9));
     let n = Perlin::new(seed, 3).with_frequency(frequency);
-    ctx.field_at(Arc::new(n), pts)
+    let v = ctx.field_at(Arc::new(n), pts);
+    ctx.set_detail(v, frequency.abs() * ctx.footprint_scale_at(pts));
+    v
 }
 
 fn compile_marble(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
@@ -298,6 +300,7 @@ fn compile_marble(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
         let params = FractalParams::turbulence(octaves);
         let schedule = params.schedule();
         let mut values = Vec::with_capacity(schedule.len());
+        let mut points = Vec::with_capacity(schedule.len());
         for o in &schedule {
             let src = ctx.points();
             let pts = ctx.alloc_points();
@@ -308,12 +311,15 @@ fn compile_marble(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
                 shift: o.drift,
             });
             values.push(noise(ctx, 0, 1.0, pts).base);
+            points.push(pts);
         }
+        let fade = super::fractal::fade_of(ctx, &values, &points);
         let turb = ctx.alloc(1);
         ctx.emit(Op::Fractal {
             values,
             octaves: schedule,
             kind: params.kind,
+            fade: Some(fade),
             dst: turb.base,
         });
         let t = scaled(ctx, turb, amplitude);

@@ -33,7 +33,8 @@ pub(crate) struct Args {
     /// The image file to write (.png: sRGB; .exr: linear float).
     #[arg(short = 'o', long = "out")]
     out: PathBuf,
-    /// The object: sphere, plane, box, torus, or an .obj file (not with --scene).
+    /// The object: sphere, plane, ground (the floor itself, receding to the horizon), box,
+    /// torus, or an .obj file (not with --scene).
     #[arg(long, default_value = "sphere", conflicts_with = "scene")]
     object: String,
     /// Image size, WxH (or N for a square); a scene file's [render] size wins.
@@ -61,6 +62,11 @@ pub(crate) struct Args {
     /// No lights, white ambient: the pixels show the material colour unshaded.
     #[arg(long)]
     unlit: bool,
+    /// Filter each camera sample over its footprint on the texture (from the ray
+    /// differentials): fractal sums fade the octaves above its Nyquist limit, antialiased
+    /// patterns widen their box. Default: point sampling.
+    #[arg(long)]
+    footprint: bool,
     /// PNG bits per channel: 8 or 16.
     #[arg(long, default_value_t = 8, value_parser = parse_depth)]
     depth: u8,
@@ -81,7 +87,8 @@ impl Args {
             .map_err(|e| CliError::input(format!("{arg}: {e}")))?
             .with_mapping(self.mapping)
             .with_bump(self.bump)
-            .with_time(self.time))
+            .with_time(self.time)
+            .with_footprint(self.footprint))
     }
 }
 

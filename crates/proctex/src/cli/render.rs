@@ -36,6 +36,11 @@ pub(crate) struct Args {
     /// The domain window the image covers: X0,Y0,X1,Y1 (x to the right, y up).
     #[arg(long, default_value = "0,0,1,1", value_parser = proctex::output::parse_region, allow_hyphen_values = true)]
     region: [f32; 4],
+    /// Filter each pixel over its footprint (the pixel step): fractal sums fade the octaves
+    /// above the pixel's Nyquist limit, antialiased patterns widen their box. Default: point
+    /// sampling.
+    #[arg(long)]
+    footprint: bool,
     /// For a .zarr store: the chunk side in pixels.
     #[arg(long, default_value_t = 4096, value_parser = clap::value_parser!(u64).range(1..=65536))]
     chunk: u64,
@@ -79,6 +84,7 @@ fn run_zarr(args: &Args) -> CliResult<()> {
         t: args.time,
         z: args.z,
         threads: args.threads.map(|t| t as usize),
+        footprint: args.footprint,
     };
     let bar = progress::bar(args.quiet, "chunks");
     let n = render_shard(output, &job, &document, &args.out, &|done, total| {
@@ -117,6 +123,7 @@ pub(crate) fn run(args: &Args) -> CliResult<()> {
             Depth::Eight
         },
         window: args.region,
+        footprint: args.footprint,
     };
     check_target(&args.out)?;
     let (graph, name) = input::compile(&args.graph)?;

@@ -477,11 +477,12 @@ fn object(q: &HashMap<String, String>) -> ApiResult<PreviewObject> {
     Ok(match q.get("object").map(String::as_str) {
         None | Some("sphere") => PreviewObject::Sphere,
         Some("plane") => PreviewObject::Plane,
+        Some("ground") => PreviewObject::Ground,
         Some("box") => PreviewObject::Box,
         Some("torus") => PreviewObject::Torus,
         Some(o) => {
             return Err(ApiError::bad(format!(
-                "object '{o}' (valid: sphere, plane, box, torus)"
+                "object '{o}' (valid: sphere, plane, ground, box, torus)"
             )))
         }
     })
