@@ -62,6 +62,27 @@ def test_render_equals_the_cli_exr(tmp_path, preset, output, size, region):
     assert np.array_equal(bits(img), bits(want))
 
 
+def test_footprint_render_equals_the_cli_and_its_chunks(tmp_path):
+    # 48 px over [0, 1]: the finest of the clouds' 7 octaves (3 · 2⁶ cycles per unit) has
+    # 4 cycles per pixel, far above its Nyquist limit, so the filtered render differs.
+    exr = tmp_path / "f.exr"
+    subprocess.run([cli(), "render", "clouds", "-o", str(exr), "--size", "48x32", "--quiet",
+                    "--output", "density", "--footprint"], check=True)
+    g = proctex.Graph.preset("clouds")
+    img = g.render(48, 32, output="density", footprint=True)
+    assert np.array_equal(bits(img), bits(read_exr(exr)))
+    point = g.render(48, 32, output="density")
+    assert not np.array_equal(bits(img), bits(point))
+    # Filtering removes detail: neighbouring pixels differ less.
+    rough = lambda a: float(np.mean(np.diff(a, axis=1) ** 2))
+    assert rough(img) < 0.5 * rough(point)
+    chunk = g.render_chunk(48, 32, (8, 24), (5, 40), output="density", footprint=True)
+    assert np.array_equal(bits(chunk), bits(img[8:24, 5:40]))
+    lazy = proctex.dask.render(g, shape=(32, 48), chunks=(16, 20), output="density",
+                               footprint=True).compute()
+    assert np.array_equal(bits(lazy), bits(img))
+
+
 def test_sample_equals_the_cli():
     pts = np.array([[0.25, 0.5], [0.1, 0.9], [-3.5, 2.25], [0.7, 0.3]], dtype=np.float64)
     text = "\n".join(f"{x} {y}" for x, y in pts) + "\n"
