@@ -15,7 +15,9 @@ use crate::document::{Document, NodeDef, Value};
 use crate::error::{ErrorKind, GraphError};
 use crate::limits::{self, estimate, figure, Budget};
 use crate::material::Role;
-use crate::program::{Op, Program, PtReg, SharedField, ValReg, FIRST_FREE};
+use crate::program::{
+    Binary, Op, Program, PtReg, RampFilter, SharedField, Unary, ValReg, FIRST_FREE,
+};
 use crate::registry::{self, DefaultValue, NodeSpec, ParamKind, RangeRule};
 use crate::validate::validate;
 
@@ -151,6 +153,7 @@ impl Graph {
                 linear: HashMap::from([(PtReg::INPUT, Some([1.0; 4]))]),
                 footprint_scale: HashMap::from([(PtReg::INPUT, 1.0)]),
                 detail: HashMap::new(),
+                slope: HashMap::new(),
                 time_rate: HashMap::from([(PtReg::INPUT, Some([0.0, 0.0, 0.0, 1.0]))]),
                 tileable: options.tileable,
                 loop_time: options.loop_time,
@@ -311,6 +314,10 @@ struct Compiler<'d> {
     /// Per scalar register, the highest frequency it holds in cycles per unit of the input
     /// points, where known (a node's `frequency` at its points; the largest of the inputs).
     detail: HashMap<u32, f32>,
+    /// Per scalar register, how fast its linear part changes per unit of the input points,
+    /// where known (distances to planes and axes, scaled and summed): what a colour ramp
+    /// of it is filtered by.
+    slope: HashMap<u32, f32>,
     /// Per point register, the rate of change of its coordinates with the input `t`
     /// (`None` when unknown), for [`CompileOptions::loop_time`].
     time_rate: HashMap<PtReg, Option<[f32; 4]>>,
@@ -691,6 +698,14 @@ impl<'d> NodeCtx<'_, 'd> {
         self.c.detail.insert(v.base, cycles);
     }
 
+    /// Records that `v`, computed at the node's points, changes by `local` per unit of those
+    /// points (1 for a distance to a plane or an axis): a colour ramp of it is then filtered
+    /// under a footprint ([`RampFilter`]).
+    pub fn set_slope(&mut self, v: ValReg, local: f32) {
+        let s = local.abs() * self.footprint_scale_at(self.pts);
+        self.c.slope.insert(v.base, s);
+    }
+
     /// The node's band limit at `pts` in cycles per unit of the input points: its
     /// `frequency` (1 for a node without one) times the footprint scale there.
     fn band_at(&self, pts: PtReg) -> f32 {
@@ -741,7 +756,7 @@ impl<'d> NodeCtx<'_, 'd> {
     }
 
     /// Appends an operation (its destination must be freshly allocated).
-    pub fn emit(&mut self, op: Op) {
+    pub fn emit(&mut self, mut op: Op) {
         let derived = match &op {
             Op::Affine { src, dst, m } => {
                 let diagonal = (0..4).all(|i| (0..4).all(|j| i == j || m[i][j] == 0.0));
@@ -827,6 +842,37 @@ impl<'d> NodeCtx<'_, 'd> {
         };
         if let Some((dst, Some(f))) = band {
             self.c.detail.insert(dst, f);
+        }
+        let slope = |c: &Compiler<'_>, r: u32| c.slope.get(&r).copied();
+        let change = match &op {
+            Op::Map { src, dst, f } if src.channels == 1 => match f {
+                Unary::ScaleBias(s, _) => slope(self.c, src.base).map(|v| (dst.base, v * s.abs())),
+                _ => slope(self.c, src.base).map(|v| (dst.base, v)),
+            },
+            Op::Zip { a, b, dst, f } if dst.channels == 1 => {
+                let (x, y) = (slope(self.c, a.base), slope(self.c, b.base));
+                match f {
+                    Binary::Add | Binary::Sub if x.is_some() || y.is_some() => {
+                        Some((dst.base, x.unwrap_or(0.0) + y.unwrap_or(0.0)))
+                    }
+                    Binary::Min | Binary::Max if x.is_some() || y.is_some() => {
+                        Some((dst.base, x.unwrap_or(0.0).max(y.unwrap_or(0.0))))
+                    }
+                    _ => None,
+                }
+            }
+            _ => None,
+        };
+        if let Some((dst, v)) = change {
+            self.c.slope.insert(dst, v);
+        }
+        if let Op::Ramp {
+            src, ramp, filter, ..
+        } = &mut op
+        {
+            if let Some(s) = self.c.slope.get(src) {
+                *filter = RampFilter::new(ramp, *s);
+            }
         }
         if let Some((dst, r)) = rate {
             self.c.time_rate.insert(dst, r);

@@ -79,6 +79,65 @@ impl Fade {
     }
 }
 
+/// The box filter of a colour ramp under a footprint. The ramp's input changes by about
+/// `slope` per unit of footprint (its linear part: distances to planes and axes, scaled and
+/// summed; noise is left to its own fade), so a footprint `w` spans `h = slope · w` of the
+/// ramp. Up to `h = feature / 2` (two samples across the ramp's narrowest stop interval: its
+/// Nyquist limit) the point value stands; from `h = feature` on the colour is the ramp's mean
+/// over
+/// `[v − h/2, v + h/2]` (one period at most for a repeating ramp), by the midpoint rule with
+/// two samples per narrowest interval; in between the two are blended by a smoothstep.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RampFilter {
+    /// Change of the input per unit of footprint.
+    pub slope: f32,
+    /// The narrowest interval between stops.
+    pub feature: f32,
+    /// The period of a repeating ramp.
+    pub period: Option<f32>,
+}
+
+impl RampFilter {
+    /// The filter of `ramp` whose input has `slope`; `None` for a ramp of one colour.
+    #[must_use]
+    pub fn new(ramp: &ColorRamp, slope: f32) -> Option<Self> {
+        let stops = ramp.stops();
+        let (first, last) = (stops.first()?.0, stops.last()?.0);
+        let feature = stops
+            .windows(2)
+            .map(|w| w[1].0 - w[0].0)
+            .filter(|d| *d > 0.0)
+            .fold(f32::INFINITY, f32::min);
+        let period = (ramp.repeats() && last > first).then_some(last - first);
+        (feature.is_finite() && slope.is_finite() && slope > 0.0).then_some(RampFilter {
+            slope,
+            feature,
+            period,
+        })
+    }
+
+    /// The filtered colour at input `v` for footprint `w`, given its point colour.
+    fn apply(&self, ramp: &ColorRamp, v: f32, w: f32, point: [f32; 3]) -> [f32; 3] {
+        let h = self.slope * w.abs();
+        let lo = 0.5 * self.feature;
+        if h.is_nan() || h <= lo || !v.is_finite() {
+            return point;
+        }
+        let s = ((h - lo) / lo).clamp(0.0, 1.0);
+        let t = s * s * (3.0 - 2.0 * s);
+        let span = self.period.map_or(h, |p| h.min(p));
+        let k = ((2.0 * span / self.feature).ceil() as usize).clamp(4, 64);
+        let mut acc = [0.0f32; 3];
+        for j in 0..k {
+            let c = ramp.eval(v + span * ((j as f32 + 0.5) / k as f32 - 0.5));
+            for ch in 0..3 {
+                acc[ch] += c[ch];
+            }
+        }
+        [0, 1, 2].map(|ch| point[ch] + t * (acc[ch] / k as f32 - point[ch]))
+    }
+}
+
 /// A pattern averaged over a box whose side varies per point.
 pub trait VaryingFilter: Send + Sync + std::fmt::Debug {
     /// Writes the mean of the pattern over the box of side `widths[i]` centred on point `i`.
@@ -278,6 +337,9 @@ pub enum Op {
         dst: ValReg,
         /// The ramp.
         ramp: Arc<ColorRamp>,
+        /// Its filter under a footprint (`None`: point-sampled always; set when compiled
+        /// from what is known of the input's slope).
+        filter: Option<RampFilter>,
     },
     /// A custom block operation.
     Custom {
@@ -675,11 +737,22 @@ impl Program {
                         *o = st.finish();
                     }
                 }
-                Op::Ramp { src: a, ramp, .. } => {
+                Op::Ramp {
+                    src: a,
+                    ramp,
+                    filter,
+                    ..
+                } => {
                     let x = src.reg(*a, n);
                     let (r, rest) = dst.split_at_mut(BLOCK);
                     let (g, b) = rest.split_at_mut(BLOCK);
                     ramp.eval_block(x, [&mut r[..n], &mut g[..n], &mut b[..n]]);
+                    if let (Some(f), Some(w)) = (filter, widths) {
+                        for i in 0..n {
+                            let c = f.apply(ramp, x[i], w[i], [r[i], g[i], b[i]]);
+                            (r[i], g[i], b[i]) = (c[0], c[1], c[2]);
+                        }
+                    }
                 }
                 Op::Custom {
                     inputs,

@@ -52,7 +52,12 @@ const FILTERING: &[&str] = &[
     "[nodes.n]\ntype = \"bricks\"",
     "[nodes.n]\ntype = \"transform\"\nscale = 3.0\nrotate = [0.0, 0.0, 30.0]\nsource = { type = \"fractal\", source = { type = \"worley\" }, octaves = 4 }",
     "[nodes.n]\ntype = \"marble\"",
+    STRATA,
 ];
+
+/// A repeating ramp of twice the distance to a plane: bands 0.5 wide, the narrowest stop
+/// interval 0.25 of the ramp (0.125 of the domain).
+const STRATA: &str = "[nodes.d]\ntype = \"plane_distance\"\nnormal = [1.0, 0.0, 0.0]\n[nodes.n]\ntype = \"color_ramp\"\nrepeat = true\ninput = { type = \"scale_bias\", source = { ref = \"d\" }, scale = 2.0 }\nstops = [{ at = 0.0, color = [0.0, 0.0, 0.0] }, { at = 0.25, color = [1.0, 1.0, 1.0] }, { at = 1.0, color = [0.0, 0.0, 0.0] }]";
 
 #[test]
 fn fade_weights_follow_the_smoothstep_of_pbrt() {
@@ -223,4 +228,25 @@ fn filtered_renders_do_not_depend_on_tiles_or_threads() {
         bits(&render_with(out, &spec(16), false, &|_, _| {}).data),
         "the footprint of a 4/96 pixel fades this fractal's finest octaves"
     );
+}
+
+#[test]
+fn a_ramp_of_a_distance_is_point_sampled_to_its_nyquist_limit_and_averaged_past_it() {
+    let p = program(STRATA);
+    let pts = points(400);
+    let point = eval(&p, &pts, Footprint::Zero);
+    // The input changes by 2 per unit: a footprint of 0.06 spans 0.12 of the ramp, under
+    // half its narrowest interval (0.125): the point colours stand.
+    assert_eq!(
+        bits(&point),
+        bits(&eval(&p, &pts, Footprint::Uniform(0.06)))
+    );
+    assert_ne!(bits(&point), bits(&eval(&p, &pts, Footprint::Uniform(0.2))));
+    // Past one period (h = 2 · 1 ≥ 1) every point gets the ramp's mean over a period: the
+    // triangle 0 → 1 → 0 averages 1/2. The midpoint rule (8 cells of 1/8) is exact on the
+    // linear pieces; each of the two cells holding a kink (slope jump 4 + 4/3) errs by at
+    // most jump · (1/8)² / 8 of its weight 1/8, so |error| ≤ 2.6e-3.
+    for c in eval(&p, &pts, Footprint::Uniform(1.0)) {
+        assert!((c - 0.5).abs() < 2.6e-3, "{c}");
+    }
 }

@@ -67,6 +67,18 @@ impl ColorRamp {
         })
     }
 
+    /// The stops, in order.
+    #[must_use]
+    pub fn stops(&self) -> &[(f32, Rgb)] {
+        &self.stops
+    }
+
+    /// True when the ramp repeats with the period of its stops' span.
+    #[must_use]
+    pub fn repeats(&self) -> bool {
+        self.repeat
+    }
+
     /// The colour at `v`.
     #[must_use]
     pub fn eval(&self, v: f32) -> Rgb {

@@ -17,7 +17,10 @@ pub(crate) static COLOR_RAMP: NodeSpec = NodeSpec {
     summary: "a colour spline over a scalar",
     doc: "B(v) between stops (sᵢ, cᵢ): cᵢ + (cᵢ₊₁ − cᵢ)·φ(u), u = (v − sᵢ)/(sᵢ₊₁ − sᵢ), \
           φ linear, smoothstep or constant; end colours hold outside, or the value wraps \
-          with repeat. Colours as \"#rrggbb\" (sRGB) or [r, g, b] (linear).",
+          with repeat. Colours as \"#rrggbb\" (sRGB) or [r, g, b] (linear). Under a \
+          footprint, a ramp of a distance to a plane or an axis (scaled and summed) is \
+          box-filtered over the span h of its input the footprint covers, once h passes half \
+          the narrowest stop interval.",
     params: &[
         ParamSpec {
             name: "input",
@@ -66,6 +69,7 @@ fn compile_ramp(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
         src: src.base,
         dst,
         ramp: Arc::new(ramp),
+        filter: None,
     });
     Ok(dst)
 }

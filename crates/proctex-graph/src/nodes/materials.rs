@@ -204,6 +204,7 @@ fn colour(ctx: &mut NodeCtx<'_, '_>, s: ValReg, ramp: ColorRamp) -> ValReg {
         src: s.base,
         dst,
         ramp: Arc::new(ramp),
+        filter: None,
     });
     dst
 }
@@ -238,6 +239,7 @@ fn compile_wood(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
     let product = ctx.choice("variant")? == "noise_product";
 
     let d = ctx.field(AxisDistance::new(dir, origin));
+    ctx.set_slope(d, 1.0);
     let mut s = scaled(ctx, d, rings);
     if amplitude != 0.0 {
         // Noise points: p − k·(p·a)·a shrinks the component along the axis by 1/(1 + grain).
@@ -295,6 +297,7 @@ fn compile_marble(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
     let f0 = ctx.number("turbulence_frequency")?;
 
     let d = ctx.field(PlaneDistance::new(normal, [0.0; 3]));
+    ctx.set_slope(d, 1.0);
     let mut s = scaled(ctx, d, frequency);
     if amplitude != 0.0 {
         let params = FractalParams::turbulence(octaves);

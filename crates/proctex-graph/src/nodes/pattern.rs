@@ -119,7 +119,9 @@ pub(crate) static PLANE_DISTANCE: NodeSpec = NodeSpec {
         ctx.check_tileable("a distance to a plane is not periodic")?;
         let n = ctx.vector("normal")?;
         let o = ctx.vector("origin")?;
-        Ok(ctx.field(PlaneDistance::new([n[0], n[1], n[2]], [o[0], o[1], o[2]])))
+        let d = ctx.field(PlaneDistance::new([n[0], n[1], n[2]], [o[0], o[1], o[2]]));
+        ctx.set_slope(d, 1.0);
+        Ok(d)
     },
 };
 
@@ -148,6 +150,8 @@ pub(crate) static AXIS_DISTANCE: NodeSpec = NodeSpec {
         ctx.check_tileable("a distance to an axis is not periodic")?;
         let a = ctx.vector("direction")?;
         let o = ctx.vector("origin")?;
-        Ok(ctx.field(AxisDistance::new([a[0], a[1], a[2]], [o[0], o[1], o[2]])))
+        let d = ctx.field(AxisDistance::new([a[0], a[1], a[2]], [o[0], o[1], o[2]]));
+        ctx.set_slope(d, 1.0);
+        Ok(d)
     },
 };
