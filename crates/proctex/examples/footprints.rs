@@ -16,13 +16,11 @@
 
 #[path = "common/font.rs"]
 mod font;
-
-use std::path::PathBuf;
+#[path = "common/sheet.rs"]
+mod sheet;
 
 use proctex::material::{GraphMaterial, MaterialMapping};
 use proctex::preview::{render_preview, PreviewObject, PreviewSettings};
-use proctex::tables::color_space::ColorSpace;
-use proctex::tables::write::{write_image, Depth, RasterRef, WriteOptions};
 use rustfft::{num_complex::Complex, FftPlanner};
 
 const PANEL_W: usize = 200;
@@ -181,25 +179,11 @@ fn sheet(dir: &std::path::Path, names: &[&str]) {
             }
         }
     }
-    let path = dir.join("footprints.png");
-    let r = RasterRef {
-        width,
-        height,
-        channels: 3,
-        data: &img,
-    };
-    let opts = WriteOptions {
-        depth: Depth::Eight,
-        space: ColorSpace::Srgb,
-    };
-    write_image(&path, r, opts).expect("write footprints.png");
-    println!("wrote {}", path.display());
+    sheet::write_sheet(dir, "footprints.png", width, height, 3, &img);
 }
 
 fn main() {
-    let dir = std::env::args()
-        .nth(1)
-        .map_or_else(|| PathBuf::from("docs/img"), PathBuf::from);
+    let dir = sheet::out_dir();
     let names = ["checker_aa", "marble", "clouds"];
     sheet(&dir, &names);
     println!(

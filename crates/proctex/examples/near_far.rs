@@ -11,12 +11,10 @@
 
 #[path = "common/font.rs"]
 mod font;
-
-use std::path::PathBuf;
+#[path = "common/sheet.rs"]
+mod sheet;
 
 use proctex::resample::resample;
-use proctex::tables::color_space::ColorSpace;
-use proctex::tables::write::{write_image, Depth, RasterRef, WriteOptions};
 use proctex::tables::{Footprint, Interpolation, MipMap, Table, WrapMode};
 
 const PANEL_W: usize = 240;
@@ -85,19 +83,7 @@ fn near_far(dir: &std::path::Path) {
             }
         }
     }
-    let path = dir.join("near_far.png");
-    let r = RasterRef {
-        width,
-        height,
-        channels: 1,
-        data: &img,
-    };
-    let opts = WriteOptions {
-        depth: Depth::Eight,
-        space: ColorSpace::Srgb,
-    };
-    write_image(&path, r, opts).expect("write near_far.png");
-    println!("wrote {}", path.display());
+    sheet::write_sheet(dir, "near_far.png", width, height, 1, &img);
 }
 
 /// A tiny 8×8 colour sprite: a ring with a diagonal stripe, on blue.
@@ -143,26 +129,11 @@ fn magnify(dir: &std::path::Path) {
             }
         }
     }
-    let path = dir.join("magnify.png");
-    let r = RasterRef {
-        width,
-        height,
-        channels: 3,
-        data: &img,
-    };
-    let opts = WriteOptions {
-        depth: Depth::Eight,
-        space: ColorSpace::Srgb,
-    };
-    write_image(&path, r, opts).expect("write magnify.png");
-    println!("wrote {}", path.display());
+    sheet::write_sheet(dir, "magnify.png", width, height, 3, &img);
 }
 
 fn main() {
-    let dir = std::env::args()
-        .nth(1)
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/img"));
+    let dir = sheet::out_dir();
     near_far(&dir);
     magnify(&dir);
 }
