@@ -520,3 +520,38 @@ fn the_receding_ground_loses_its_far_aliasing_under_footprints_and_keeps_near_ro
     let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&point.rgb[near.clone()]), bits(&filtered.rgb[near]));
 }
+
+#[test]
+fn the_cli_previews_the_ground_with_and_without_footprints() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let mut args = vec![
+            "preview",
+            "clouds",
+            "--object",
+            "ground",
+            "--mapping",
+            "uv",
+            "--spp",
+            "1",
+            "--size",
+            "48x32",
+            "--unlit",
+            "-q",
+            "-o",
+        ];
+        let path = out.to_str().unwrap().to_string();
+        args.push(&path);
+        args.extend_from_slice(extra);
+        let o = proctex(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        std::fs::read(&out).unwrap()
+    };
+    let point = run("point.png", &[]);
+    let filtered = run("filtered.png", &["--footprint"]);
+    assert!(point != filtered, "the far ground is filtered");
+    let o = proctex(&["preview", "clouds", "--object", "floor", "-o", "x.png"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("ground"), "{}", stderr(&o));
+}

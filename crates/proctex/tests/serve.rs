@@ -337,6 +337,22 @@ fn preview_analyze_and_bake_answer() {
         preset("pebbles"),
     );
     assert!(turned.body != p.body, "orbiting changes the picture");
+    // The ground with footprints: its far rows are filtered, so the picture changes; a bad
+    // flag is a 400.
+    let ground = |q: &str| {
+        post(
+            &base,
+            &format!("/api/preview?width=64&height=48&object=ground&spp=1{q}"),
+            preset("clouds"),
+        )
+    };
+    let (point, filtered) = (ground(""), ground("&footprint=true"));
+    assert_eq!((point.status, filtered.status), (200, 200));
+    assert!(
+        point.body != filtered.body,
+        "footprints filter the far ground"
+    );
+    assert_eq!(ground("&footprint=maybe").status, 400);
     assert_eq!(
         post(&base, "/api/preview?object=/etc/passwd", preset("pebbles")).status,
         400

@@ -444,6 +444,7 @@ async fn render(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResult<Resp
         Some("16") => Depth::Sixteen,
         Some(d) => return Err(ApiError::bad(format!("depth '{d}' (valid: 8, 16)"))),
     };
+    let footprint: bool = param(&q, "footprint", false)?;
     let doc = parse_doc(&body)?;
     let shown = shown(&q);
     let state = s.clone();
@@ -458,6 +459,7 @@ async fn render(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResult<Resp
                 depth,
                 window,
                 threads: None,
+                footprint,
                 ..RenderOptions::default()
             };
             let (out, raster) = rendered(&state, &body, &doc, &shown, &opts, ticket)?;
@@ -503,6 +505,7 @@ async fn preview(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResult<Res
     let yaw = f64::from(finite(&q, "yaw", 0.0)?);
     let pitch = f64::from(finite(&q, "pitch", 0.0)?);
     let bump: bool = param(&q, "bump", true)?;
+    let footprint: bool = param(&q, "footprint", false)?;
     let t = finite(&q, "t", 0.0)?;
     let doc = parse_doc(&body)?;
     let state = s.clone();
@@ -512,7 +515,7 @@ async fn preview(AxState(s): St, Query(q): Params, body: Bytes) -> ApiResult<Res
             let graph = compile(&state, &body, &doc, None, None, false)?;
             let mut material =
                 GraphMaterial::new(&graph).map_err(|e| ApiError::bad(e.to_string()))?;
-            material = material.with_time(t);
+            material = material.with_time(t).with_footprint(footprint);
             if !bump {
                 material = material.with_bump(0.0);
             }
