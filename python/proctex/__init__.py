@@ -191,10 +191,20 @@ def _threads(threads):
     return int(threads)
 
 
-def bake(graph: Graph, folder, size: int = 512, tileable: bool = True, threads: Optional[int] = None) -> list:
+def bake(
+    graph: Graph,
+    folder,
+    size: int = 512,
+    tileable: bool = True,
+    threads: Optional[int] = None,
+    footprint: bool = False,
+) -> list:
     """Bakes the material set of ``graph`` into ``folder``, as ``proctex bake``; returns
-    the paths written."""
-    return _bake(graph._g, str(folder), int(size), bool(tileable), _threads(threads))
+    the paths written. ``footprint=True`` filters every texel over its footprint, as
+    ``proctex bake --footprint``."""
+    return _bake(
+        graph._g, str(folder), int(size), bool(tileable), _threads(threads), bool(footprint)
+    )
 
 
 # ---------------------------------------------------------------------------------------

@@ -52,4 +52,11 @@ class Graph:
         threads: Optional[int] = None,
     ) -> None: ...
 
-def bake(graph: Graph, folder: str, size: int = 512, tileable: bool = True, threads: Optional[int] = None) -> List[str]: ...
+def bake(
+    graph: Graph,
+    folder: str,
+    size: int = 512,
+    tileable: bool = True,
+    threads: Optional[int] = None,
+    footprint: bool = False,
+) -> List[str]: ...

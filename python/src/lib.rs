@@ -388,7 +388,7 @@ fn eval_into(
 /// Bakes the material set of `graph` into `folder` (as `proctex bake`); returns the files
 /// written.
 #[pyfunction]
-#[pyo3(signature = (graph, folder, size=512, tileable=true, threads=None))]
+#[pyo3(signature = (graph, folder, size=512, tileable=true, threads=None, footprint=false))]
 fn bake(
     py: Python<'_>,
     graph: &Graph,
@@ -396,11 +396,13 @@ fn bake(
     size: usize,
     tileable: bool,
     threads: Option<usize>,
+    footprint: bool,
 ) -> PyResult<Vec<String>> {
     let opts = BakeOptions {
         size,
         tileable,
         threads,
+        footprint,
         ..BakeOptions::default()
     };
     let report = py

@@ -124,6 +124,9 @@ pub struct BakeOptions {
     pub ktx2: bool,
     /// The glTF preview mesh.
     pub mesh: PreviewMesh,
+    /// Filter every map's pixels over their footprint ([`RenderOptions::footprint`]): maps
+    /// baked small keep no detail finer than a texel.
+    pub footprint: bool,
 }
 
 impl Default for BakeOptions {
@@ -142,6 +145,7 @@ impl Default for BakeOptions {
             glb: false,
             ktx2: false,
             mesh: PreviewMesh::Sphere,
+            footprint: false,
         }
     }
 }
@@ -377,6 +381,7 @@ fn render_maps(
         width: n,
         height: n,
         threads: opts.threads,
+        footprint: opts.footprint,
         ..RenderOptions::default()
     };
     let render =

@@ -7,7 +7,7 @@ use common::{assert_clean_failure, decode, files_in, proctex, stderr, Png};
 use std::path::Path;
 use std::process::Output;
 
-use proctex::graph::render::render;
+use proctex::graph::render::render_with;
 use proctex::textures::render::RenderSpec;
 
 fn encode_grey(path: &Path, w: u32, h: u32, bytes: &[u8]) {
@@ -152,6 +152,11 @@ fn directx_normal_map_is_opengl_with_green_inverted() {
 /// Renders output `name` of pebbles over the window `w`, 32×32 (dyadic points, exact in f32),
 /// compiled tileable or not.
 fn pebbles_window(name: &str, w: [f32; 4], tileable: bool) -> Vec<f32> {
+    pebbles_window_with(name, w, tileable, false)
+}
+
+/// [`pebbles_window`], filtered over the pixel footprint when `filtered`.
+fn pebbles_window_with(name: &str, w: [f32; 4], tileable: bool, filtered: bool) -> Vec<f32> {
     let doc = proctex::presets::find("pebbles")
         .unwrap()
         .document()
@@ -169,7 +174,7 @@ fn pebbles_window(name: &str, w: [f32; 4], tileable: bool) -> Vec<f32> {
         window: w,
         ..RenderSpec::new(32, 32, out.program.channels())
     };
-    render(out, &spec, &|_, _| {}).data
+    render_with(out, &spec, filtered, &|_, _| {}).data
 }
 
 #[test]
@@ -227,6 +232,27 @@ fn baked_tileable_height_matches_its_periodic_continuation() {
         .flat_map(|&v| ((v.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16).to_be_bytes())
         .collect();
     assert_eq!(got, codes);
+}
+
+#[test]
+fn a_filtered_tileable_bake_is_the_filtered_render_and_still_tiles() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = |k: &str| tmp.path().join(k).to_str().unwrap().to_string();
+    for (k, extra) in [("point", None), ("filtered", Some("--footprint"))] {
+        let d = dir(k);
+        let mut args = vec!["pebbles", "-o", &d, "--size", "32", "--tileable"];
+        args.extend(extra);
+        bake(&args);
+    }
+    let got = decode(&tmp.path().join("filtered/height.png")).bytes;
+    // The next tile over, filtered: the same codes, so the filtered set tiles too.
+    let next = pebbles_window_with("height", [1.0, 1.0, 2.0, 2.0], true, true);
+    let codes: Vec<u8> = next
+        .iter()
+        .flat_map(|&v| ((v.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16).to_be_bytes())
+        .collect();
+    assert_eq!(got, codes);
+    assert_ne!(got, decode(&tmp.path().join("point/height.png")).bytes);
 }
 
 #[test]

@@ -87,6 +87,10 @@ pub(crate) struct Args {
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
     threads: Option<u32>,
+    /// Filter every map's pixels over their footprint (the texel): fractal sums fade the
+    /// octaves finer than a texel, so a small bake does not alias. Default: point sampling.
+    #[arg(long)]
+    footprint: bool,
     /// No progress bar and no list of the files written.
     #[arg(short, long)]
     quiet: bool,
@@ -117,6 +121,7 @@ pub(crate) fn run(args: &Args) -> CliResult<()> {
             MeshArg::Sphere => PreviewMesh::Sphere,
             MeshArg::Plane => PreviewMesh::Plane,
         },
+        footprint: args.footprint,
     };
     let bar = progress::bar(args.quiet, "tiles");
     let report = bake_document(&doc, &args.out, &opts, &|map, done, total| {
