@@ -143,3 +143,43 @@ fn rendering_at_the_file_resolution_reproduces_the_file() {
     }
     std::fs::remove_file(&path).ok();
 }
+
+#[test]
+fn image_node_under_a_footprint_reads_the_mip_map() {
+    use proctex_fields::Points;
+    use proctex_graph::program::Footprint;
+    let path = scratch("checker.png");
+    // A 16×16 checker of 1-texel squares, 0 and 1: its mean is 1/2.
+    let t = Table::from_texels(16, 16, 1, |i, j, o| o[0] = ((i + j) % 2) as f32).unwrap();
+    write_image(
+        &path,
+        t.as_raster(),
+        WriteOptions {
+            depth: Depth::Sixteen,
+            space: ColorSpace::Linear,
+        },
+    )
+    .unwrap();
+    let text = doc(path.to_str().unwrap(), "interpolation = \"nearest\"");
+    let graph = Graph::compile(&load(&text, None).unwrap()).unwrap();
+    let prog = &graph.output(None).unwrap().program;
+    let n = 64;
+    let xs: Vec<f32> = (0..n).map(|k| (k as f32 + 0.3) / n as f32).collect();
+    let ys: Vec<f32> = (0..n).map(|k| ((k * 7) % n) as f32 / n as f32).collect();
+    let zs = vec![0.0; n];
+    let pts = Points::new(&xs, &ys, &zs, &zs);
+    let run = |fp| {
+        let mut out = vec![0.0; n * 3];
+        prog.eval_block_with(pts, fp, &mut prog.scratch(), &mut out);
+        out
+    };
+    let point = run(Footprint::Zero);
+    assert!(point.iter().all(|v| *v == 0.0 || *v == 1.0));
+    // Under a texel (1/16): the node's own interpolation, the same values.
+    assert_eq!(point, run(Footprint::Uniform(0.5 / 16.0)));
+    // A footprint of the whole table reads its last level, the mean.
+    for v in run(Footprint::Uniform(1.0)) {
+        assert!((v - 0.5).abs() < 1e-4, "{v}");
+    }
+    std::fs::remove_file(&path).ok();
+}
