@@ -171,7 +171,15 @@ def to_ome_zarr(
     pixel centres in texture units from the region's top-left corner (x to the right, y
     down the rows, as the arrays store them), so the levels line up in a viewer. The
     document, output and region are in the group's ``proctex`` attributes. Runs on the
-    current Dask scheduler; returns the level shapes."""
+    current Dask scheduler; returns the level shapes.
+
+    A local ``path`` is written as a hidden sibling and renamed into place when every level
+    is stored, so a failed run leaves nothing behind and an existing ``path`` is never
+    touched (``FileExistsError``). A URL (``scheme://...``) is written in place."""
+    import os
+    import shutil
+    import uuid
+
     import dask.array as da
     import zarr
 
@@ -200,12 +208,42 @@ def to_ome_zarr(
             ],
         })
     name = output or graph.outputs[0]
+    target_path = str(path)
+    local = "://" not in target_path
+    if local and os.path.lexists(target_path):
+        raise FileExistsError(f"{target_path} exists; to_ome_zarr writes a new store")
+    staging = target_path
+    if local:
+        parent, base = os.path.split(os.path.abspath(target_path))
+        staging = os.path.join(parent, f".{base}.partial-{uuid.uuid4().hex[:12]}")
+    try:
+        _write_ome(graph, staging, levels_, chunks, colour, axes, datasets, name,
+                   [x0, y0, x1, y1], render_args)
+        if local:
+            os.rename(staging, target_path)
+    except BaseException:
+        if local:
+            shutil.rmtree(staging, ignore_errors=True)
+        raise
+    return [(lv.shape[2],) + tuple(lv.shape[:2]) if colour else tuple(lv.shape) for lv in levels_]
+
+
+def _write_ome(graph, path, levels_, chunks, colour, axes, datasets, name, region, render_args):
+    """Creates the OME-Zarr group at ``path`` and stores every level into it."""
+    import dask.array as da
+    import zarr
+
     root = zarr.open_group(str(path), mode="w-", zarr_format=3)
     root.attrs["ome"] = {
         "version": "0.5",
         "multiscales": [{"name": name, "axes": axes, "datasets": datasets}],
     }
-    root.attrs["proctex"] = {"document": graph.toml, "output": name, "region": [x0, y0, x1, y1]}
+    root.attrs["proctex"] = {
+        "document": graph.toml,
+        "output": name,
+        "region": region,
+        "footprint": bool(render_args.get("footprint", False)),
+    }
     sources, targets = [], []
     for k, lv in enumerate(levels_):
         arr = lv.transpose(2, 0, 1) if colour else lv
@@ -216,4 +254,3 @@ def to_ome_zarr(
         sources.append(arr.rechunk(cs))
         targets.append(target)
     da.store(sources, targets, lock=False)
-    return [tuple(a.shape) for a in sources]

@@ -272,10 +272,15 @@ def test_ome_zarr_pyramid_levels_are_box_means_of_the_render(tmp_path):
         level = (((p[0::2, 0::2] + p[0::2, 1::2]) + p[1::2, 0::2]) + p[1::2, 1::2]) * np.float32(0.25)
     # The coarsest level fits one chunk; an existing store is never overwritten.
     assert shapes[-1][1] <= 64 and shapes[-1][2] <= 48
-    with pytest.raises(Exception):
+    with pytest.raises(FileExistsError):
         proctex.dask.to_ome_zarr(g, path, shape=(300, 200), chunks=(64, 48))
     assert np.array_equal(bits(zarr.open_group(str(path), mode="r")["0"][:].transpose(1, 2, 0)),
                           bits(g.render(200, 300)))
+    # A run that fails while storing (threads=0 is refused by every chunk) leaves nothing.
+    failed = tmp_path / "failed.ome.zarr"
+    with pytest.raises(ValueError):
+        proctex.dask.to_ome_zarr(g, failed, shape=(300, 200), chunks=(64, 48), threads=0)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [path.name]
     # A scalar output has axes (y, x); levels may be fixed.
     lv = proctex.dask.pyramid(proctex.Graph.preset("pebbles"), (128, 128), (32, 32), levels=2,
                               output="height")
