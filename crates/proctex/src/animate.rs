@@ -40,6 +40,8 @@ pub struct AnimateOptions {
     pub z: f32,
     /// The work limits of the compile ([`proctex_graph::limits`]).
     pub budget: Budget,
+    /// Filter every pixel over its footprint ([`RenderOptions::footprint`]).
+    pub footprint: bool,
 }
 
 impl Default for AnimateOptions {
@@ -54,6 +56,7 @@ impl Default for AnimateOptions {
             threads: None,
             z: 0.0,
             budget: Budget::DEFAULT,
+            footprint: false,
         }
     }
 }
@@ -127,6 +130,7 @@ fn render_frame(
         z: opts.z,
         t: frame_time(k, opts.fps),
         depth: Depth::Eight,
+        footprint: opts.footprint,
         ..RenderOptions::default()
     };
     let raster = to_display(output, render_output(output, &ro, &|_, _| {})?);

@@ -135,3 +135,36 @@ fn simulate_writes_and_refuses_unstable_steps() {
     assert_eq!(msg.trim().lines().count(), 1, "{msg}");
     assert!(!bad.exists());
 }
+
+#[test]
+fn footprint_frames_are_filtered() {
+    // 16 px over [0, 1]: the clouds' finer octaves are past a pixel's Nyquist limit.
+    let doc = proctex::presets::find("clouds")
+        .unwrap()
+        .document()
+        .unwrap();
+    let opts = AnimateOptions {
+        width: 16,
+        height: 16,
+        frames: 2,
+        ..AnimateOptions::default()
+    };
+    let point = render_frames(&doc, &opts, &|_, _| {}).unwrap();
+    let filtered = render_frames(
+        &doc,
+        &AnimateOptions {
+            footprint: true,
+            ..opts.clone()
+        },
+        &|_, _| {},
+    )
+    .unwrap();
+    let rough = |f: &[u8]| -> f64 {
+        f.windows(4)
+            .map(|w| (f64::from(w[3]) - f64::from(w[0])).powi(2))
+            .sum::<f64>()
+    };
+    for (p, f) in point.iter().zip(&filtered) {
+        assert!(rough(f) < rough(p), "filtered frames are smoother");
+    }
+}

@@ -43,6 +43,10 @@ pub(crate) struct Args {
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
     threads: Option<u32>,
+    /// Filter every pixel over its footprint, as `render --footprint` (default: point
+    /// sampling).
+    #[arg(long)]
+    footprint: bool,
     /// No progress bar.
     #[arg(short, long)]
     quiet: bool,
@@ -68,6 +72,7 @@ pub(crate) fn run(args: &Args) -> CliResult<()> {
         threads: args.threads.map(|t| t as usize),
         z: args.z,
         budget: super::budget(),
+        footprint: args.footprint,
     };
     let bar = progress::bar(args.quiet, "frames");
     let r = animate(&doc, &args.out, &opts, &|done, total| {
