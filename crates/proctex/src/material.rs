@@ -73,7 +73,7 @@ use proctex_fields::Points;
 use proctex_graph::program::{Footprint, Program, Scratch};
 use proctex_graph::{CompiledOutput, Graph, Role};
 use proctex_render::{ShadingContext, SurfaceSample, SurfaceShader, Transform, Vec3};
-use proctex_tables::Footprint as Footprint2;
+use proctex_tables::Footprint as UvFootprint;
 use proctex_textures::context::TextureEvalContext;
 use proctex_textures::mapping::{
     CylindricalMapping, Mapping2D, PlanarMapping, SphericalMapping, TexCoord2D,
@@ -342,7 +342,7 @@ impl GraphMaterial {
         // lengths; the placement's inverse undoes a scale).
         let dpdx = v3(self.placement.inv_vector(ctx.dpdx));
         let dpdy = v3(self.placement.inv_vector(ctx.dpdy));
-        let uv_width = |f: &Footprint2| f32::hypot(f.dudx, f.dvdx).max(f32::hypot(f.dudy, f.dvdy));
+        let uv_width = |f: &UvFootprint| f32::hypot(f.dudx, f.dvdx).max(f32::hypot(f.dudy, f.dvdy));
         let one = |tc: TexCoord2D| Sampled {
             pts: [[tc.uv[0], tc.uv[1], 0.0, t], [0.0; 4], [0.0; 4]],
             weights: [1.0, 0.0, 0.0],
@@ -361,7 +361,7 @@ impl GraphMaterial {
             },
             MaterialMapping::Uv => one(TexCoord2D {
                 uv: [ctx.uv[0] as f32, ctx.uv[1] as f32],
-                footprint: Footprint2 {
+                footprint: UvFootprint {
                     dudx: ctx.dudx as f32,
                     dvdx: ctx.dvdx as f32,
                     dudy: ctx.dudy as f32,
