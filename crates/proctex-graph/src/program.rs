@@ -466,9 +466,10 @@ impl Program {
         if scratch.regs.len() < self.registers as usize * BLOCK {
             *scratch = self.scratch();
         }
+        // Filled only for a uniform footprint (the point-sampled path writes nothing).
         let uniform = match footprint {
-            Footprint::Uniform(w) => [w; BLOCK],
-            _ => [0.0; BLOCK],
+            Footprint::Uniform(w) => Some([w; BLOCK]),
+            _ => None,
         };
         let mut start = 0;
         while start < p.len() {
@@ -481,7 +482,7 @@ impl Program {
             );
             let widths = match footprint {
                 Footprint::Zero => None,
-                Footprint::Uniform(_) => Some(&uniform[..n]),
+                Footprint::Uniform(_) => uniform.as_ref().map(|u| &u[..n]),
                 Footprint::PerPoint(w) => Some(&w[start..start + n]),
             };
             self.run(sub, widths, &mut scratch.regs);

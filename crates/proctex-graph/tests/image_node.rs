@@ -10,6 +10,19 @@ fn scratch(name: &str) -> PathBuf {
     std::env::temp_dir().join(format!("proctex-image-node-{}-{name}", std::process::id()))
 }
 
+/// Writes `t` as a 16-bit linear PNG (what the node reads back exactly).
+fn write_linear16(path: &std::path::Path, t: &Table) {
+    write_image(
+        path,
+        t.as_raster(),
+        WriteOptions {
+            depth: Depth::Sixteen,
+            space: ColorSpace::Linear,
+        },
+    )
+    .unwrap();
+}
+
 /// The error of loading or compiling `text`.
 fn err(text: &str) -> GraphError {
     match load(text, None) {
@@ -30,15 +43,7 @@ fn image_node_samples_the_file() {
     let path = scratch("grey.png");
     // 2×2 grey, 16-bit linear: bottom row 0.0, 0.25; top row 0.5, 1.0 (texel j from the bottom).
     let t = Table::from_texels(2, 2, 1, |i, j, o| o[0] = [[0.0, 0.25], [0.5, 1.0]][j][i]).unwrap();
-    write_image(
-        &path,
-        t.as_raster(),
-        WriteOptions {
-            depth: Depth::Sixteen,
-            space: ColorSpace::Linear,
-        },
-    )
-    .unwrap();
+    write_linear16(&path, &t);
     let text = doc(
         path.to_str().unwrap(),
         "interpolation = \"nearest\"\nwrap = \"clamp\"",
@@ -108,15 +113,7 @@ fn rendering_at_the_file_resolution_reproduces_the_file() {
         }
     })
     .unwrap();
-    write_image(
-        &path,
-        t.as_raster(),
-        WriteOptions {
-            depth: Depth::Sixteen,
-            space: ColorSpace::Linear,
-        },
-    )
-    .unwrap();
+    write_linear16(&path, &t);
     for interp in ["nearest", "bilinear", "catmull_rom", "bspline"] {
         let text = doc(
             path.to_str().unwrap(),
@@ -151,15 +148,7 @@ fn image_node_under_a_footprint_reads_the_mip_map() {
     let path = scratch("checker.png");
     // A 16×16 checker of 1-texel squares, 0 and 1: its mean is 1/2.
     let t = Table::from_texels(16, 16, 1, |i, j, o| o[0] = ((i + j) % 2) as f32).unwrap();
-    write_image(
-        &path,
-        t.as_raster(),
-        WriteOptions {
-            depth: Depth::Sixteen,
-            space: ColorSpace::Linear,
-        },
-    )
-    .unwrap();
+    write_linear16(&path, &t);
     let text = doc(path.to_str().unwrap(), "interpolation = \"nearest\"");
     let graph = Graph::compile(&load(&text, None).unwrap()).unwrap();
     let prog = &graph.output(None).unwrap().program;

@@ -339,9 +339,15 @@ impl GraphMaterial {
         let t = self.time;
         let p = v3(ctx.p_object);
         // The screen derivatives of the object-space point (rotations and translations keep
-        // lengths; the placement's inverse undoes a scale).
-        let dpdx = v3(self.placement.inv_vector(ctx.dpdx));
-        let dpdy = v3(self.placement.inv_vector(ctx.dpdy));
+        // lengths; the placement's inverse undoes a scale); zero when point-sampled.
+        let (dpdx, dpdy) = if self.footprint {
+            (
+                v3(self.placement.inv_vector(ctx.dpdx)),
+                v3(self.placement.inv_vector(ctx.dpdy)),
+            )
+        } else {
+            ([0.0; 3], [0.0; 3])
+        };
         let uv_width = |f: &UvFootprint| f32::hypot(f.dudx, f.dvdx).max(f32::hypot(f.dudy, f.dvdy));
         let one = |tc: TexCoord2D| Sampled {
             pts: [[tc.uv[0], tc.uv[1], 0.0, t], [0.0; 4], [0.0; 4]],
