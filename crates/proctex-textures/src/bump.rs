@@ -25,7 +25,8 @@
 //!   Tables are read through their wrap mode, so a [`proctex_tables::Wrap::Repeat`] table is
 //!   differenced across its seam as if it were tiled.
 
-use crate::context::{add, cross, dot, normalize, scale, TextureEvalContext, Vec3};
+use crate::context::TextureEvalContext;
+use crate::vector::{add, cross, dot, normalize, scale, Vec3};
 use proctex_fields::Field;
 use proctex_tables::TableSampler;
 

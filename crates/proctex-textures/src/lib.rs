@@ -6,6 +6,7 @@
 //! - [`color`], [`color_ramp`]: colours and colour ramps; [`render`]: tiled rendering of
 //!   fields into images;
 //! - [`context`]: the evaluation context (point, normal, uv and their derivatives);
+//!   [`vector`]: the `[f32; 3]` arithmetic it and the mappings use;
 //! - [`mapping`]: planar, cylindrical, spherical, cube and triplanar mappings, and the
 //!   texture-space transform of solid textures;
 //! - [`table_texture`]: a table through a mapping, interpolated close up and mip-mapped far
@@ -28,3 +29,4 @@ pub mod normal_map;
 pub mod reaction_diffusion;
 pub mod render;
 pub mod table_texture;
+pub mod vector;

@@ -30,7 +30,8 @@
 //! `|∇v|` along that direction. At the sphere's centre (`r = 0`) `uv = (0, ½)` with zero
 //! derivatives.
 
-use crate::context::{dot, length, normalize, TextureEvalContext, Vec3};
+use crate::context::TextureEvalContext;
+use crate::vector::{dot, length, normalize, Vec3};
 use proctex_tables::Footprint;
 use std::f64::consts::PI;
 

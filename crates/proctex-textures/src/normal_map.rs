@@ -24,7 +24,7 @@
 //! encoding (normal maps are data). A height map output is simply the height [`Table`]
 //! itself (e.g. from [`Table::from_uv_fn`]), written as 16-bit PNG or EXR by the writer.
 
-use crate::context::{normalize, Vec3};
+use crate::vector::{normalize, Vec3};
 use proctex_tables::{Table, Wrap, WrapMode};
 
 /// Green-channel convention of a tangent-space normal map.

@@ -8,11 +8,12 @@ use proctex_textures::bump::{
     bump, bump_with, BumpOptions, FieldHeight, SolidHeight, SolidHeightWithGradient, TableHeight,
     UvHeight,
 };
-use proctex_textures::context::{dot, normalize, TextureEvalContext, Vec3};
+use proctex_textures::context::TextureEvalContext;
 use proctex_textures::normal_map::{
     decode_normal, encode_normal, height_to_normal_map, height_to_normals, NormalMapConvention,
     NormalMapOptions,
 };
+use proctex_textures::vector::{dot, normalize, Vec3};
 use std::f32::consts::TAU;
 
 const A: f32 = 0.05;
@@ -329,7 +330,7 @@ fn bumped_sphere_matches_the_displaced_surface() {
         let (b1, b0) = (displaced(u, v + e), displaced(u, v - e));
         let su: Vec3 = [0, 1, 2].map(|i| ((a1[i] - a0[i]) / (2.0 * f64::from(e))) as f32);
         let sv: Vec3 = [0, 1, 2].map(|i| ((b1[i] - b0[i]) / (2.0 * f64::from(e))) as f32);
-        let mut want = normalize(proctex_textures::context::cross(su, sv)).unwrap();
+        let mut want = normalize(proctex_textures::vector::cross(su, sv)).unwrap();
         if dot(want, n) < 0.0 {
             want = want.map(|c| -c);
         }

@@ -3,11 +3,12 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
-use proctex_textures::context::{distance, TextureEvalContext, Vec3};
+use proctex_textures::context::TextureEvalContext;
 use proctex_textures::mapping::{
     CubeFace, CubeMapping, CylindricalMapping, Mapping2D, PlanarMapping, SolidMapping,
     SphericalMapping, Transform, TriplanarMapping,
 };
+use proctex_textures::vector::{distance, Vec3};
 
 fn placed() -> Transform {
     // World → local: move the centre (1, −2, 0.5) to the origin, then shrink by 1/2.
@@ -118,7 +119,7 @@ fn cylinder_planar_and_cube_round_trips() {
         CubeFace::NegZ,
     ] {
         let (gu, gv) = face.gradients();
-        let out = proctex_textures::context::cross(gu, gv).map(|c| 4.0 * c);
+        let out = proctex_textures::vector::cross(gu, gv).map(|c| 4.0 * c);
         assert_eq!(out, face.axis(), "{face:?}");
     }
     // On +Z, +x is right and +y up.
