@@ -355,6 +355,18 @@ impl<'d> Checker<'d> {
         }
     }
 
+    /// A type mismatch at `key`: `what` was expected, `v` was found.
+    fn mismatch(&self, node: &NodeDef, key: &str, v: &Value, what: &str) -> GraphError {
+        self.err(
+            ErrorKind::TypeMismatch,
+            format!("expected {what}, found {}", v.describe()),
+            &node.name,
+            Some(key),
+            v.span(),
+        )
+    }
+
+    /// Checks the value of parameter `key` against its kind.
     fn check_value(
         &self,
         node: &'d NodeDef,
@@ -362,46 +374,15 @@ impl<'d> Checker<'d> {
         kind: ParamKind,
         v: &'d Value,
     ) -> Result<(), GraphError> {
-        let mismatch = |what: &str| {
-            Err(self.err(
-                ErrorKind::TypeMismatch,
-                format!("expected {what}, found {}", v.describe()),
-                &node.name,
-                Some(key),
-                v.span(),
-            ))
+        let expect = |ok: bool, what: &str| {
+            if ok {
+                Ok(())
+            } else {
+                Err(self.mismatch(node, key, v, what))
+            }
         };
         match kind {
-            ParamKind::Input(it) => match v {
-                Value::Integer(..) | Value::Number(..) => {
-                    self.number(node, key, v, f64::MIN, f64::MAX).map(|_| ())
-                }
-                Value::Text(..) | Value::List(..) if it != InputType::Scalar => {
-                    self.color_constant(node, key, v)
-                }
-                Value::Text(..) | Value::List(..) => Err(self.err(
-                    ErrorKind::TypeMismatch,
-                    "expects a scalar, but a colour constant was given".into(),
-                    &node.name,
-                    Some(key),
-                    v.span(),
-                )),
-                Value::Ref(name, span) => {
-                    if self.doc.node(name).is_none() {
-                        Err(self.err(
-                            ErrorKind::DanglingReference,
-                            format!("reference to undefined node '{name}'"),
-                            &node.name,
-                            Some(key),
-                            span,
-                        ))
-                    } else {
-                        Ok(())
-                    }
-                }
-                Value::Node(inner) => self.check_node(inner),
-                _ => mismatch("a number, a colour, { ref = \"name\" } or an inline node"),
-            },
+            ParamKind::Input(it) => self.check_input(node, key, it, v),
             ParamKind::Number { min, max } => self.number(node, key, v, min, max).map(|_| ()),
             ParamKind::Integer { min, max } => match v {
                 Value::Integer(i, span) if *i < min || *i > max => Err(self.err(
@@ -411,150 +392,208 @@ impl<'d> Checker<'d> {
                     Some(key),
                     span,
                 )),
-                Value::Integer(..) => Ok(()),
-                _ => mismatch("an integer"),
+                _ => expect(matches!(v, Value::Integer(..)), "an integer"),
             },
-            ParamKind::Bool => match v {
-                Value::Bool(..) => Ok(()),
-                _ => mismatch("true or false"),
-            },
-            ParamKind::Text => match v {
-                Value::Text(..) => Ok(()),
-                _ => mismatch("a string"),
-            },
-            ParamKind::Choice(choices) => match v {
-                Value::Text(s, _) if choices.contains(&s.as_str()) => Ok(()),
-                Value::Text(s, span) => Err(self.err(
-                    ErrorKind::InvalidValue,
-                    format!("unknown value \"{s}\" (valid: {})", choices.join(", ")),
-                    &node.name,
-                    Some(key),
-                    span,
-                )),
-                _ => mismatch(&format!("one of {}", choices.join(", "))),
-            },
+            ParamKind::Bool => expect(matches!(v, Value::Bool(..)), "true or false"),
+            ParamKind::Text => expect(matches!(v, Value::Text(..)), "a string"),
+            ParamKind::Choice(choices) => self.check_choice(node, key, choices, v),
             ParamKind::Vector {
                 len,
                 min,
                 max,
                 broadcast,
-            } => match v {
-                Value::List(items, span) => {
-                    if items.len() != len {
-                        return Err(self.err(
-                            ErrorKind::InvalidValue,
-                            format!("expected {len} numbers, found {}", items.len()),
-                            &node.name,
-                            Some(key),
-                            span,
-                        ));
-                    }
-                    for i in items {
-                        self.number(node, key, i, min, max)?;
-                    }
+            } => self.check_vector(node, key, (len, min, max, broadcast), v),
+            ParamKind::VectorList => self.check_vector_list(node, key, v),
+            ParamKind::Stops => self.check_stops(node, key, v),
+        }
+    }
+
+    /// An input: a number, a colour constant (where colours are accepted), a reference to a
+    /// defined node or an inline node.
+    fn check_input(
+        &self,
+        node: &'d NodeDef,
+        key: &str,
+        it: InputType,
+        v: &'d Value,
+    ) -> Result<(), GraphError> {
+        match v {
+            Value::Integer(..) | Value::Number(..) => {
+                self.number(node, key, v, f64::MIN, f64::MAX).map(|_| ())
+            }
+            Value::Text(..) | Value::List(..) if it != InputType::Scalar => {
+                self.color_constant(node, key, v)
+            }
+            Value::Text(..) | Value::List(..) => Err(self.err(
+                ErrorKind::TypeMismatch,
+                "expects a scalar, but a colour constant was given".into(),
+                &node.name,
+                Some(key),
+                v.span(),
+            )),
+            Value::Ref(name, span) => {
+                if self.doc.node(name).is_none() {
+                    Err(self.err(
+                        ErrorKind::DanglingReference,
+                        format!("reference to undefined node '{name}'"),
+                        &node.name,
+                        Some(key),
+                        span,
+                    ))
+                } else {
                     Ok(())
                 }
-                Value::Integer(..) | Value::Number(..) if broadcast => {
-                    self.number(node, key, v, min, max).map(|_| ())
-                }
-                _ => mismatch(&format!("an array of {len} numbers")),
-            },
-            ParamKind::VectorList => match v {
-                Value::List(items, _) => {
-                    for it in items {
-                        match it {
-                            Value::List(c, _) if c.len() == 3 || c.len() == 4 => {
-                                for x in c {
-                                    self.number(node, key, x, f64::MIN, f64::MAX)?;
-                                }
-                            }
-                            _ => {
-                                return Err(self.err(
-                                    ErrorKind::TypeMismatch,
-                                    format!(
-                                        "expected [x, y, z] or [x, y, z, t], found {}",
-                                        it.describe()
-                                    ),
-                                    &node.name,
-                                    Some(key),
-                                    it.span(),
-                                ))
-                            }
-                        }
-                    }
-                    Ok(())
-                }
-                _ => mismatch("a list of vectors"),
-            },
-            ParamKind::Stops => {
-                let Value::List(items, span) = v else {
-                    return mismatch("a list of stops");
-                };
-                if items.is_empty() {
+            }
+            Value::Node(inner) => self.check_node(inner),
+            _ => Err(self.mismatch(
+                node,
+                key,
+                v,
+                "a number, a colour, { ref = \"name\" } or an inline node",
+            )),
+        }
+    }
+
+    /// One of the words `choices`.
+    fn check_choice(
+        &self,
+        node: &NodeDef,
+        key: &str,
+        choices: &[&str],
+        v: &Value,
+    ) -> Result<(), GraphError> {
+        match v {
+            Value::Text(s, _) if choices.contains(&s.as_str()) => Ok(()),
+            Value::Text(s, span) => Err(self.err(
+                ErrorKind::InvalidValue,
+                format!("unknown value \"{s}\" (valid: {})", choices.join(", ")),
+                &node.name,
+                Some(key),
+                span,
+            )),
+            _ => Err(self.mismatch(node, key, v, &format!("one of {}", choices.join(", ")))),
+        }
+    }
+
+    /// An array of `len` numbers in `[min, max]` (or one number when `broadcast`).
+    fn check_vector(
+        &self,
+        node: &NodeDef,
+        key: &str,
+        (len, min, max, broadcast): (usize, f64, f64, bool),
+        v: &Value,
+    ) -> Result<(), GraphError> {
+        match v {
+            Value::List(items, span) => {
+                if items.len() != len {
                     return Err(self.err(
                         ErrorKind::InvalidValue,
-                        "a colour ramp needs at least one stop".into(),
+                        format!("expected {len} numbers, found {}", items.len()),
                         &node.name,
                         Some(key),
                         span,
                     ));
                 }
-                let mut last = f64::MIN;
-                for it in items {
-                    let Value::Table(entries, tspan) = it else {
-                        return Err(self.err(
-                            ErrorKind::TypeMismatch,
-                            format!(
-                                "expected a stop {{ at = ..., color = ... }}, found {}",
-                                it.describe()
-                            ),
-                            &node.name,
-                            Some(key),
-                            it.span(),
-                        ));
-                    };
-                    let mut at = None;
-                    let mut color = false;
-                    for (k, val) in entries {
-                        match k.as_str() {
-                            "at" => at = Some(self.number(node, key, val, f64::MIN, f64::MAX)?),
-                            "color" => {
-                                self.color_constant(node, key, val)?;
-                                color = true;
-                            }
-                            _ => {
-                                return Err(self.err(
-                                    ErrorKind::UnknownKey,
-                                    format!("unknown key '{k}' in a stop (valid: at, color)"),
-                                    &node.name,
-                                    Some(key),
-                                    val.span(),
-                                ))
-                            }
-                        }
-                    }
-                    let (Some(at), true) = (at, color) else {
-                        return Err(self.err(
-                            ErrorKind::MissingKey,
-                            "a stop needs both 'at' and 'color'".into(),
-                            &node.name,
-                            Some(key),
-                            tspan,
-                        ));
-                    };
-                    if at < last {
-                        return Err(self.err(
-                            ErrorKind::InvalidValue,
-                            format!("stop positions must not decrease ({at} comes after {last})"),
-                            &node.name,
-                            Some(key),
-                            tspan,
-                        ));
-                    }
-                    last = at;
+                for i in items {
+                    self.number(node, key, i, min, max)?;
                 }
                 Ok(())
             }
+            Value::Integer(..) | Value::Number(..) if broadcast => {
+                self.number(node, key, v, min, max).map(|_| ())
+            }
+            _ => Err(self.mismatch(node, key, v, &format!("an array of {len} numbers"))),
+        }
+    }
+
+    /// A list of `[x, y, z]` or `[x, y, z, t]` vectors.
+    fn check_vector_list(&self, node: &NodeDef, key: &str, v: &Value) -> Result<(), GraphError> {
+        let Value::List(items, _) = v else {
+            return Err(self.mismatch(node, key, v, "a list of vectors"));
+        };
+        for it in items {
+            match it {
+                Value::List(c, _) if c.len() == 3 || c.len() == 4 => {
+                    for x in c {
+                        self.number(node, key, x, f64::MIN, f64::MAX)?;
+                    }
+                }
+                _ => return Err(self.mismatch(node, key, it, "[x, y, z] or [x, y, z, t]")),
+            }
+        }
+        Ok(())
+    }
+
+    /// A non-empty list of colour-ramp stops whose positions do not decrease.
+    fn check_stops(&self, node: &NodeDef, key: &str, v: &Value) -> Result<(), GraphError> {
+        let Value::List(items, span) = v else {
+            return Err(self.mismatch(node, key, v, "a list of stops"));
+        };
+        if items.is_empty() {
+            return Err(self.err(
+                ErrorKind::InvalidValue,
+                "a colour ramp needs at least one stop".into(),
+                &node.name,
+                Some(key),
+                span,
+            ));
+        }
+        let mut last = f64::MIN;
+        for it in items {
+            let (at, tspan) = self.check_stop(node, key, it)?;
+            if at < last {
+                return Err(self.err(
+                    ErrorKind::InvalidValue,
+                    format!("stop positions must not decrease ({at} comes after {last})"),
+                    &node.name,
+                    Some(key),
+                    tspan,
+                ));
+            }
+            last = at;
+        }
+        Ok(())
+    }
+
+    /// One stop `{ at = …, color = … }`: its position and span.
+    fn check_stop<'v>(
+        &self,
+        node: &NodeDef,
+        key: &str,
+        it: &'v Value,
+    ) -> Result<(f64, &'v Span), GraphError> {
+        let Value::Table(entries, tspan) = it else {
+            return Err(self.mismatch(node, key, it, "a stop { at = ..., color = ... }"));
+        };
+        let mut at = None;
+        let mut color = false;
+        for (k, val) in entries {
+            match k.as_str() {
+                "at" => at = Some(self.number(node, key, val, f64::MIN, f64::MAX)?),
+                "color" => {
+                    self.color_constant(node, key, val)?;
+                    color = true;
+                }
+                _ => {
+                    return Err(self.err(
+                        ErrorKind::UnknownKey,
+                        format!("unknown key '{k}' in a stop (valid: at, color)"),
+                        &node.name,
+                        Some(key),
+                        val.span(),
+                    ))
+                }
+            }
+        }
+        match (at, color) {
+            (Some(at), true) => Ok((at, tspan)),
+            _ => Err(self.err(
+                ErrorKind::MissingKey,
+                "a stop needs both 'at' and 'color'".into(),
+                &node.name,
+                Some(key),
+                tspan,
+            )),
         }
     }
 
