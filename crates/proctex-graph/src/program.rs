@@ -6,7 +6,7 @@
 //! and register 4 ([`FOOTPRINT`]) their footprint widths, read in place from the caller's
 //! slices (never copied into the scratch buffer).
 //! Registers are assigned once (static single assignment), so every operation writes
-//! registers numbered above all that it reads; that is what lets [`Program::run`] borrow
+//! registers numbered above all that it reads; that is what lets `Program::run` borrow
 //! sources and destination without copying.
 //!
 //! The program runs node by node over a whole block — no per-sample dynamic dispatch, no
@@ -362,7 +362,7 @@ pub struct Program {
     pub(crate) result: ValReg,
 }
 
-/// Per-thread scratch registers for [`Program::run`].
+/// Per-thread scratch registers for `Program::run`.
 #[derive(Clone, Debug, Default)]
 pub struct Scratch {
     regs: Vec<f32>,

@@ -15,19 +15,15 @@
 //! of `∂p/∂x = ∂u/∂x · ∂p/∂u + ∂v/∂x · ∂p/∂v` (pbrt 4th ed., §10.1.1).
 //!
 //! # Bump mapping
-//! A shader with a height `B(u, v)` displaces the surface to `P' = P + B·n` (Blinn, "Simulation of wrinkled surfaces", SIGGRAPH 1978). The
-//! renderer takes forward differences `∂B/∂u ≈ (B(u+Δu) − B(u))/Δu` with
-//! `Δu = ½(|∂u/∂x| + |∂u/∂y|)` (or `5·10⁻⁴` without footprint; likewise for `v`), as pbrt
-//! does (§10.5.3). With `N = ∂p/∂u × ∂p/∂v`, `σ = sign(N·n)`:
-//!
-//! ```text
-//! n' ∝ n + σ (∂B/∂u · (n × ∂p/∂v) + ∂B/∂v · (∂p/∂u × n)) / |N|
-//! ```
-//!
-//! the normal of `P'` when the `B·∂n/∂u` terms are dropped (they vanish on planes and are
-//! of relative size `B/radius` elsewhere). Only the shading normal changes: the geometry,
-//! hence the silhouette and the shadows, stay those of `P`, and a height with zero
-//! gradient leaves the image bit for bit unchanged.
+//! A shader with a height field `B` ([`crate::SurfaceShader::height`]) displaces the surface
+//! to `P' = P + B·n` (Blinn, "Simulation of wrinkled surfaces", SIGGRAPH 1978): the renderer
+//! builds the hit's world-space [`TextureEvalContext`] and calls the texture layer's
+//! [`bump`] (central differences over half the pixel footprint, or the field's own
+//! gradient; pbrt-v4 §10.5.3). The field itself is read at the object-space point of each
+//! shifted world point. The tangents are those of the shading frame (projected on the plane
+//! of the shading normal, as pbrt does), so bumped meshes keep their smooth vertex normals.
+//! Only the shading normal changes: the geometry, hence the silhouette and the shadows, stay
+//! those of `P`, and a height with zero gradient leaves the image bit for bit unchanged.
 //!
 //! ```
 //! use std::sync::Arc;
@@ -44,10 +40,13 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
+use proctex_textures::bump::{bump, HeightField};
+use proctex_textures::context::TextureEvalContext;
+
 use crate::camera::CameraRay;
-use crate::math::{Ray, Vec3};
+use crate::math::{Ray, Transform, Vec3};
 use crate::scene::{Light, Scene, SceneHit};
-use crate::shading::{ShadingContext, SurfaceSample};
+use crate::shading::{to_f32, ShadingContext, SurfaceSample};
 
 /// Tile edge in pixels (the unit of parallel work and of progress reports).
 pub const TILE: usize = 16;
@@ -148,6 +147,22 @@ impl core::fmt::Display for RenderError {
 
 impl std::error::Error for RenderError {}
 
+/// Runs `work` on rayon's global pool (`threads == 0`) or on a pool of its own with
+/// `threads` workers; the error is the pool's, when it cannot start.
+pub(crate) fn with_threads<T: Send>(
+    threads: usize,
+    work: impl FnOnce() -> T + Send,
+) -> Result<T, String> {
+    if threads == 0 {
+        return Ok(work());
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map(|pool| pool.install(work))
+        .map_err(|e| e.to_string())
+}
+
 /// SplitMix64's finaliser: a bijective 64-bit mix (Steele, Lea, Flood 2014).
 #[must_use]
 #[inline(always)]
@@ -165,14 +180,6 @@ fn jitter2(seed: u64, x: usize, y: usize, s: usize) -> (f64, f64) {
     let a = (h >> 40) as f64 / (1u64 << 24) as f64;
     let b = ((h >> 16) & 0xff_ffff) as f64 / (1u64 << 24) as f64;
     (a, b)
-}
-
-/// The shading context of a hit, with its footprint from the differential rays.
-pub(crate) struct Hit {
-    pub(crate) ctx: ShadingContext,
-    /// `∂p/∂u`, `∂p/∂v` in object space (to shift the object point for bump differences).
-    dpdu_obj: Vec3,
-    dpdv_obj: Vec3,
 }
 
 fn solve_uv(dpdu: Vec3, dpdv: Vec3, dp: Vec3) -> (f64, f64) {
@@ -194,8 +201,9 @@ fn solve_uv(dpdu: Vec3, dpdv: Vec3, dp: Vec3) -> (f64, f64) {
     }
 }
 
-/// Builds the world-space shading context for a hit of `cr.ray`.
-pub(crate) fn make_hit(scene: &Scene, cr: &CameraRay, h: &SceneHit) -> Hit {
+/// Builds the shading context for a hit of `cr.ray`, with its footprint from the
+/// differential rays.
+pub(crate) fn make_hit(scene: &Scene, cr: &CameraRay, h: &SceneHit) -> ShadingContext {
     let obj = &scene.objects[h.object];
     let tr = obj.transform();
     let l = &h.local;
@@ -225,32 +233,56 @@ pub(crate) fn make_hit(scene: &Scene, cr: &CameraRay, h: &SceneHit) -> Hit {
     let dpdy = plane_hit(&cr.ry);
     let (dudx, dvdx) = solve_uv(dpdu, dpdv, dpdx);
     let (dudy, dvdy) = solve_uv(dpdu, dpdv, dpdy);
-    Hit {
-        ctx: ShadingContext {
-            p_object: l.p,
-            p_world: p,
-            n_geometric: n,
-            n_shading: ns,
-            wo,
-            uv: l.uv,
-            dpdu,
-            dpdv,
-            dpdx,
-            dpdy,
-            dudx,
-            dvdx,
-            dudy,
-            dvdy,
-            object: h.object,
+    ShadingContext {
+        texture: TextureEvalContext {
+            p: to_f32(l.p),
+            dpdx: to_f32(tr.inv_vector(dpdx)),
+            dpdy: to_f32(tr.inv_vector(dpdy)),
+            n: to_f32(tr.inv_vector(ns)),
+            uv: [l.uv[0] as f32, l.uv[1] as f32],
+            dudx: dudx as f32,
+            dudy: dudy as f32,
+            dvdx: dvdx as f32,
+            dvdy: dvdy as f32,
+            dpdu: to_f32(l.dpdu),
+            dpdv: to_f32(l.dpdv),
+            dndu: [0.0; 3],
+            dndv: [0.0; 3],
+            time: 0.0,
         },
-        dpdu_obj: l.dpdu,
-        dpdv_obj: l.dpdv,
+        p_world: p,
+        n_geometric: n,
+        n_shading: ns,
+        wo,
+        dpdu,
+        dpdv,
+        dpdx,
+        dpdy,
+        object: h.object,
+    }
+}
+
+/// A shader's height field read through world space: the bump shifts the world point, the
+/// field is evaluated at the object-space point under it (with the hit's object-space
+/// footprint).
+struct WorldHeight<'a> {
+    field: &'a dyn HeightField,
+    object: &'a TextureEvalContext,
+    transform: &'a Transform,
+}
+
+impl HeightField for WorldHeight<'_> {
+    fn height(&self, w: &TextureEvalContext) -> f32 {
+        let mut c = *self.object;
+        let p = Vec3::new(f64::from(w.p[0]), f64::from(w.p[1]), f64::from(w.p[2]));
+        c.p = to_f32(self.transform.inv_point(p));
+        c.uv = w.uv;
+        self.field.height(&c)
     }
 }
 
 /// The shading normal after the sample's normal or the shader's height is applied.
-pub(crate) fn bumped_normal(scene: &Scene, hit: &Hit, s: &SurfaceSample) -> Vec3 {
-    let ctx = &hit.ctx;
+pub(crate) fn bumped_normal(scene: &Scene, ctx: &ShadingContext, s: &SurfaceSample) -> Vec3 {
     let n = ctx.n_shading;
     if let Some(pn) = s.normal {
         let mut m = pn.normalize();
@@ -262,44 +294,35 @@ pub(crate) fn bumped_normal(scene: &Scene, hit: &Hit, s: &SurfaceSample) -> Vec3
         }
         return m;
     }
-    let shader = scene.objects[ctx.object].material();
-    let Some(b0) = shader.height(ctx) else {
+    let object = &scene.objects[ctx.object];
+    let Some(field) = object.material().height() else {
         return n;
     };
-    let step = |a: f64, b: f64| {
-        let d = 0.5 * (a.abs() + b.abs());
-        if d > 0.0 && d.is_finite() {
-            d
-        } else {
-            5e-4
-        }
+    let t = &ctx.texture;
+    // The shading frame (pbrt's): the tangents projected on the plane of the shading
+    // normal, so that on a mesh with vertex normals the bumped normal stays smooth.
+    let along = |d: Vec3| d - n * d.dot(n);
+    let world = TextureEvalContext {
+        p: to_f32(ctx.p_world),
+        n: to_f32(n),
+        dpdu: to_f32(along(ctx.dpdu)),
+        dpdv: to_f32(along(ctx.dpdv)),
+        dpdx: to_f32(ctx.dpdx),
+        dpdy: to_f32(ctx.dpdy),
+        ..*t
     };
-    let du = step(ctx.dudx, ctx.dudy);
-    let dv = step(ctx.dvdx, ctx.dvdy);
-    let mut cu = *ctx;
-    cu.p_world = ctx.p_world + ctx.dpdu * du;
-    cu.p_object = ctx.p_object + hit.dpdu_obj * du;
-    cu.uv[0] += du;
-    let mut cv = *ctx;
-    cv.p_world = ctx.p_world + ctx.dpdv * dv;
-    cv.p_object = ctx.p_object + hit.dpdv_obj * dv;
-    cv.uv[1] += dv;
-    let bu = shader.height(&cu).unwrap_or(b0);
-    let bv = shader.height(&cv).unwrap_or(b0);
-    let dbdu = (bu - b0) / du;
-    let dbdv = (bv - b0) / dv;
-    let big_n = ctx.dpdu.cross(ctx.dpdv);
-    let len = big_n.length();
-    if !len.is_finite() || len <= 0.0 || !dbdu.is_finite() || !dbdv.is_finite() {
+    let height = WorldHeight {
+        field,
+        object: t,
+        transform: object.transform(),
+    };
+    let b = bump(&height, &world);
+    if b.height_gradient == [0.0, 0.0] {
+        // The tangents are not tilted: the normal is the shading normal, bit for bit.
         return n;
     }
-    let sigma = if big_n.dot(n) >= 0.0 { 1.0 } else { -1.0 };
-    let g = (n.cross(ctx.dpdv) * dbdu + ctx.dpdu.cross(n) * dbdv) * (sigma / len);
-    if g == Vec3::ZERO {
-        return n;
-    }
-    let m = (n + g).normalize();
-    if m.is_finite() {
+    let m = Vec3::new(f64::from(b.n[0]), f64::from(b.n[1]), f64::from(b.n[2])).normalize();
+    if m.is_finite() && m.dot(m) > 0.0 {
         m
     } else {
         n
@@ -307,11 +330,10 @@ pub(crate) fn bumped_normal(scene: &Scene, hit: &Hit, s: &SurfaceSample) -> Vec3
 }
 
 /// Phong shading with hard shadows at a hit.
-pub(crate) fn shade_hit(scene: &Scene, hit: &Hit) -> Vec3 {
-    let ctx = &hit.ctx;
+pub(crate) fn shade_hit(scene: &Scene, ctx: &ShadingContext) -> Vec3 {
     let shader = scene.objects[ctx.object].material();
     let s = shader.shade(ctx);
-    let n = bumped_normal(scene, hit, &s);
+    let n = bumped_normal(scene, ctx, &s);
     let v = ctx.wo;
     let p = ctx.p_world;
     let ng = ctx.n_geometric;
@@ -458,15 +480,7 @@ pub fn render(
             })
             .collect()
     };
-    let tiles = if opts.threads == 0 {
-        work()
-    } else {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(opts.threads)
-            .build()
-            .map_err(|e| RenderError::ThreadPool(e.to_string()))?
-            .install(work)
-    };
+    let tiles = with_threads(opts.threads, work).map_err(RenderError::ThreadPool)?;
     let mut rgb = vec![0.0f32; 3 * px];
     let mut coverage = vec![0.0f32; px];
     for (t, tile) in tiles.iter().enumerate() {
@@ -525,44 +539,55 @@ mod tests {
             let hit = make_hit(&s, &cr, &s.intersect(&cr.ray, f64::INFINITY).unwrap());
             let nx = s.camera.ray(x + 1.0, y, w, h, 1.0);
             let hx = make_hit(&s, &nx, &s.intersect(&nx.ray, f64::INFINITY).unwrap());
-            let step = (hx.ctx.p_world - hit.ctx.p_world).length();
-            assert!((hx.ctx.p_world - hit.ctx.p_world - hit.ctx.dpdx).length() < 0.05 * step);
-            let du = hx.ctx.uv[0] - hit.ctx.uv[0];
-            let dv = hx.ctx.uv[1] - hit.ctx.uv[1];
+            let step = (hx.p_world - hit.p_world).length();
+            assert!((hx.p_world - hit.p_world - hit.dpdx).length() < 0.05 * step);
+            let du = hx.texture.uv[0] - hit.texture.uv[0];
+            let dv = hx.texture.uv[1] - hit.texture.uv[1];
             let scale = du.abs().max(dv.abs());
             assert!(
-                (du - hit.ctx.dudx).abs() < 0.05 * scale,
+                (du - hit.texture.dudx).abs() < 0.05 * scale,
                 "{du} vs {}",
-                hit.ctx.dudx
+                hit.texture.dudx
             );
             assert!(
-                (dv - hit.ctx.dvdx).abs() < 0.05 * scale,
+                (dv - hit.texture.dvdx).abs() < 0.05 * scale,
                 "{dv} vs {}",
-                hit.ctx.dvdx
+                hit.texture.dvdx
             );
         }
     }
 
-    /// `B = a·u` on the plane `y = 0` (u = x) tilts the normal to `(−a, 1, 0)/√(1 + a²)`.
+    /// `B = a·x` on the plane `y = 0` tilts the normal to `(−a, 1, 0)/√(1 + a²)`, and on
+    /// a plane scaled by 4 the height stays in world units: `B = a·x_world = 4a·x_object`.
     #[test]
     fn bump_of_a_ramp_is_the_analytic_normal() {
-        struct Ramp(f64);
+        struct Ramp(f32);
         impl SurfaceShader for Ramp {
             fn shade(&self, _: &ShadingContext) -> SurfaceSample {
                 SurfaceSample::new(Vec3::ONE, 1.0, 0.0, 1.0)
             }
-            fn height(&self, ctx: &ShadingContext) -> Option<f64> {
-                Some(self.0 * ctx.p_world.x)
+            fn height(&self) -> Option<&dyn HeightField> {
+                Some(self)
+            }
+        }
+        impl HeightField for Ramp {
+            fn height(&self, ctx: &TextureEvalContext) -> f32 {
+                self.0 * ctx.p[0]
             }
         }
         let a = 0.7;
-        let s = scene_with(Shape::Plane, Arc::new(Ramp(a)));
-        let cr = s.camera.ray(100.0, 150.0, 256, 256, 1.0);
-        let hit = make_hit(&s, &cr, &s.intersect(&cr.ray, f64::INFINITY).unwrap());
-        let sample = s.objects[0].material().shade(&hit.ctx);
-        let n = bumped_normal(&s, &hit, &sample);
         let expect = Vec3::new(-a, 1.0, 0.0).normalize();
-        assert!((n - expect).length() < 1e-9, "{n:?}");
+        for (scale, slope) in [(1.0, a), (4.0, 4.0 * a)] {
+            let mut s = scene_with(Shape::Plane, Arc::new(Ramp(slope as f32)));
+            let m = s.objects[0].material().clone();
+            let tr = Transform::scale(Vec3::splat(scale)).unwrap();
+            s.objects[0] = Object::new(Shape::Plane, tr, m);
+            let cr = s.camera.ray(100.0, 150.0, 256, 256, 1.0);
+            let hit = make_hit(&s, &cr, &s.intersect(&cr.ray, f64::INFINITY).unwrap());
+            let sample = s.objects[0].material().shade(&hit);
+            let n = bumped_normal(&s, &hit, &sample);
+            assert!((n - expect).length() < 1e-4, "scale {scale}: {n:?}");
+        }
     }
 
     #[test]

@@ -1,13 +1,14 @@
 //! The material interface: what a texture returns at a hit, and the Phong model it feeds.
 //!
-//! A [`SurfaceShader`] is called once per hit with a [`ShadingContext`] — the pbrt-style
-//! evaluation context: object- and world-space point, normals, the shape's `(u, v)` with
-//! `∂p/∂u`, `∂p/∂v`, and the screen-space footprint from ray differentials (`∂p/∂x`,
-//! `∂p/∂y`, `∂u/∂x`, `∂v/∂x`, `∂u/∂y`, `∂v/∂y`; pbrt 4th ed., §10.1.1). It returns a
+//! A [`SurfaceShader`] is called once per hit with a [`ShadingContext`]: the texture layer's
+//! [`TextureEvalContext`] of the hit in the object's own space (pbrt-v4's
+//! `TextureEvalContext`: point, normal, the shape's `(u, v)` with `∂p/∂u`, `∂p/∂v`, and the
+//! screen-space footprint from ray differentials, `∂p/∂x`, `∂p/∂y`, `∂u/∂x`, …; pbrt 4th ed.,
+//! §10.1.1), plus the world-space geometry the renderer lights with. It returns a
 //! [`SurfaceSample`]: linear RGB colour, the Phong weights `kD`, `kS`, the exponent `h` and
 //! optionally a perturbed normal. Alternatively the shader supplies a height (bump) field
-//! through [`SurfaceShader::height`], which the renderer differentiates (see
-//! [`mod@crate::render`]).
+//! through [`SurfaceShader::height`], a texture-layer [`HeightField`] that the renderer
+//! hands to [`proctex_textures::bump`] (see [`mod@crate::render`]).
 //!
 //! # Phong model
 //! For a light of colour `L` in unit direction `l`, unit normal `n`, unit view direction
@@ -20,21 +21,27 @@
 //!
 //! The specular term is white (the light's colour), as in Phong's paper.
 //!
-//! A material from a texture graph implements the trait; the height hook gives bump
-//! mapping for free:
+//! A material from a texture graph implements the trait; a height field gives bump mapping
+//! for free:
 //!
 //! ```
 //! use proctex_render::{ShadingContext, SurfaceSample, SurfaceShader, Vec3};
+//! use proctex_textures::{bump::HeightField, context::TextureEvalContext};
 //! /// Stripes along x in object space, with grooves between them.
 //! struct Stripes;
 //! impl SurfaceShader for Stripes {
 //!     fn shade(&self, ctx: &ShadingContext) -> SurfaceSample {
-//!         let on = (ctx.p_object.x * 4.0).floor().rem_euclid(2.0) == 0.0;
+//!         let on = (ctx.texture.p[0] * 4.0).floor().rem_euclid(2.0) == 0.0;
 //!         let colour = if on { Vec3::new(0.9, 0.8, 0.2) } else { Vec3::splat(0.1) };
 //!         SurfaceSample::new(colour, 0.8, 0.3, 40.0)
 //!     }
-//!     fn height(&self, ctx: &ShadingContext) -> Option<f64> {
-//!         Some(0.01 * (ctx.p_object.x * 8.0 * std::f64::consts::PI).sin())
+//!     fn height(&self) -> Option<&dyn HeightField> {
+//!         Some(self)
+//!     }
+//! }
+//! impl HeightField for Stripes {
+//!     fn height(&self, ctx: &TextureEvalContext) -> f32 {
+//!         0.01 * (ctx.p[0] * 8.0 * std::f32::consts::PI).sin()
 //!     }
 //! }
 //! let s = Stripes.shade(&ShadingContext::at_point(Vec3::new(0.1, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.0)));
@@ -48,15 +55,24 @@
 //! assert_eq!(s.kd, 0.9);
 //! ```
 
+use proctex_fields::patterns::{FilteredChecker, FilteredPattern};
 use proctex_fields::Field;
+use proctex_textures::bump::HeightField;
+use proctex_textures::context::TextureEvalContext;
 
 use crate::math::Vec3;
 
-/// Everything a shader may read at a hit. Directions are world space and unit length.
+/// Everything a shader may read at a hit: what a texture reads, in the object's own space,
+/// and the world-space geometry. Directions are unit length.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShadingContext {
-    /// Hit point in the object's own space (for solid textures that move with the object).
-    pub p_object: Vec3,
+    /// The hit as the texture layer sees it, in object space (solid textures move with the
+    /// object): point `p`, shading normal `n` (on the viewer's side; the inverse transform
+    /// of the world normal, exact in direction for rotations, translations and uniform
+    /// scales), `uv` of the shape's natural parameterisation with `∂p/∂u`, `∂p/∂v`, and the
+    /// footprint of one sample step: `∂p/∂x`, `∂p/∂y` (0 without differentials), `∂u/∂x`,
+    /// `∂v/∂x`, `∂u/∂y`, `∂v/∂y`.
+    pub texture: TextureEvalContext,
     /// Hit point in world space.
     pub p_world: Vec3,
     /// Geometric normal, turned to face the viewer.
@@ -65,8 +81,6 @@ pub struct ShadingContext {
     pub n_shading: Vec3,
     /// Direction from the hit towards the viewer.
     pub wo: Vec3,
-    /// Surface parameters of the shape's natural parameterisation.
-    pub uv: [f64; 2],
     /// `∂p/∂u` in world space.
     pub dpdu: Vec3,
     /// `∂p/∂v` in world space.
@@ -76,38 +90,32 @@ pub struct ShadingContext {
     pub dpdx: Vec3,
     /// `∂p/∂y`: world-space change of the hit point per sample step in y.
     pub dpdy: Vec3,
-    /// `∂u/∂x`.
-    pub dudx: f64,
-    /// `∂v/∂x`.
-    pub dvdx: f64,
-    /// `∂u/∂y`.
-    pub dudy: f64,
-    /// `∂v/∂y`.
-    pub dvdy: f64,
     /// Index of the object in the scene.
     pub object: usize,
 }
 
+/// A world vector as the texture layer's `[f32; 3]`.
+#[must_use]
+#[inline]
+pub fn to_f32(v: Vec3) -> [f32; 3] {
+    [v.x as f32, v.y as f32, v.z as f32]
+}
+
 impl ShadingContext {
-    /// A context at world point `p` (also used as the object point) with normal `n` and no
+    /// A context at world point `p` (also the object point) with normal `n` and no
     /// footprint — for tests and for evaluating a shader outside the renderer.
     #[must_use]
     pub fn at_point(p: Vec3, n: Vec3) -> Self {
         ShadingContext {
-            p_object: p,
+            texture: TextureEvalContext::at_point(to_f32(p), to_f32(n)),
             p_world: p,
             n_geometric: n,
             n_shading: n,
             wo: n,
-            uv: [0.0, 0.0],
             dpdu: Vec3::ZERO,
             dpdv: Vec3::ZERO,
             dpdx: Vec3::ZERO,
             dpdy: Vec3::ZERO,
-            dudx: 0.0,
-            dvdx: 0.0,
-            dudy: 0.0,
-            dvdy: 0.0,
             object: 0,
         }
     }
@@ -149,11 +157,12 @@ pub trait SurfaceShader: Send + Sync {
     /// The Phong inputs at the hit.
     fn shade(&self, ctx: &ShadingContext) -> SurfaceSample;
 
-    /// The bump height `B` at the hit (a displacement along the normal, + outwards, in world
-    /// units), or `None` for no bump. The renderer differentiates it by forward differences
-    /// along `u` and `v` (Blinn 1978; pbrt-v4 §10.5.3).
-    fn height(&self, ctx: &ShadingContext) -> Option<f64> {
-        let _ = ctx;
+    /// The bump height field `B` (a displacement along the normal, + outwards, in world
+    /// units), read at the hit's object-space [`TextureEvalContext`], or `None` for no bump.
+    /// The renderer bump-maps with [`proctex_textures::bump::bump`]: central differences
+    /// along `u` and `v` over half the pixel footprint, or the field's own gradient
+    /// (Blinn 1978; pbrt-v4 §10.5.3).
+    fn height(&self) -> Option<&dyn HeightField> {
         None
     }
 }
@@ -184,13 +193,10 @@ impl SurfaceShader for Phong {
 /// A 2D checkerboard over the shape's `(u, v)`: colour `a` where
 /// `⌊u·scale⌋ + ⌊v·scale⌋` is even, `b` where it is odd.
 ///
-/// With `filter` on, the checker is box-filtered over the pixel footprint (the
-/// closed-form integral of pbrt 3rd ed., §10.5.1): with `s = u·scale`,
-/// `Δs = scale · max(|∂u/∂x|, |∂u/∂y|)` and `I(x) = ⌊x/2⌋ + 2 max(x/2 − ⌊x/2⌋ − ½, 0)` (the
-/// integral of the odd-column indicator), the odd fraction along s is
-/// `f_s = (I(s + Δs) − I(s − Δs)) / 2Δs`, likewise `f_t`, and the odd-square fraction is
-/// `f_s + f_t − 2 f_s f_t`. The colour is `a + (b − a) ·` that fraction, so distant squares
-/// blend to grey instead of aliasing.
+/// With `filter` on, the board is [`FilteredChecker`] — box-filtered in closed form over the
+/// sample's footprint (pbrt 3rd ed., §10.5.1): a square box whose half-side is the largest
+/// of `|∂u/∂x|`, `|∂u/∂y|`, `|∂v/∂x|`, `|∂v/∂y|` — and the colour is `a + (b − a) ·` the
+/// odd-square fraction, so distant squares blend to grey instead of aliasing.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Checker {
     /// Colour of the even squares.
@@ -209,40 +215,25 @@ pub struct Checker {
     pub filter: bool,
 }
 
-/// `∫₀ˣ odd(t) dt` for the indicator of odd unit intervals.
-fn odd_integral(x: f64) -> f64 {
-    let h = (x * 0.5).floor();
-    h + 2.0 * (x * 0.5 - h - 0.5).max(0.0)
-}
-
 impl SurfaceShader for Checker {
     fn shade(&self, ctx: &ShadingContext) -> SurfaceSample {
-        let s = ctx.uv[0] * self.scale;
-        let t = ctx.uv[1] * self.scale;
-        let ds = self.scale * ctx.dudx.abs().max(ctx.dudy.abs());
-        let dt = self.scale * ctx.dvdx.abs().max(ctx.dvdy.abs());
-        let point = |s: f64, t: f64| {
-            let i = s.floor() + t.floor();
-            if i.rem_euclid(2.0) >= 1.0 {
-                1.0
-            } else {
-                0.0
-            }
-        };
-        let within = (s - ds).floor() == (s + ds).floor() && (t - dt).floor() == (t + dt).floor();
-        let odd = if !self.filter || within || !(ds.is_finite() && dt.is_finite()) {
-            point(s, t)
+        let t = &ctx.texture;
+        let half = t
+            .dudx
+            .abs()
+            .max(t.dudy.abs())
+            .max(t.dvdx.abs())
+            .max(t.dvdy.abs());
+        let width = if self.filter && half.is_finite() {
+            2.0 * half
         } else {
-            let frac = |c: f64, d: f64| {
-                if d > 0.0 {
-                    (odd_integral(c + d) - odd_integral(c - d)) / (2.0 * d)
-                } else {
-                    point(c, 0.0)
-                }
-            };
-            let (fs, ft) = (frac(s, ds), frac(t, dt));
-            fs + ft - 2.0 * fs * ft
+            0.0
         };
+        let board = FilteredChecker {
+            frequency: self.scale as f32,
+            dims: 2,
+        };
+        let odd = f64::from(board.eval_filtered([t.uv[0], t.uv[1], 0.0, 0.0], width));
         let colour = if odd == 0.0 {
             self.a
         } else if odd == 1.0 {
@@ -301,19 +292,27 @@ impl<F: Field> SolidTexture<F, F> {
     }
 }
 
-fn eval_at<F: Field>(f: &F, p: Vec3, s: f64) -> f64 {
-    let q = p * s;
-    f64::from(f.eval(q.x as f32, q.y as f32, q.z as f32, 0.0))
+/// `F(s · p)` at the object-space point `p`.
+fn eval_at<F: Field>(f: &F, p: [f32; 3], s: f64) -> f64 {
+    let q = p.map(|c| (f64::from(c) * s) as f32);
+    f64::from(f.eval(q[0], q[1], q[2], 0.0))
 }
 
 impl<F: Field, G: Field> SurfaceShader for SolidTexture<F, G> {
     fn shade(&self, ctx: &ShadingContext) -> SurfaceSample {
-        let v = self.offset + self.gain * eval_at(&self.field, ctx.p_object, self.scale);
+        let v = self.offset + self.gain * eval_at(&self.field, ctx.texture.p, self.scale);
         SurfaceSample::new(self.low.lerp(self.high, v), self.kd, self.ks, self.h)
     }
-    fn height(&self, ctx: &ShadingContext) -> Option<f64> {
-        let (g, a) = self.bump.as_ref()?;
-        Some(a * eval_at(g, ctx.p_object, self.scale))
+    fn height(&self) -> Option<&dyn HeightField> {
+        self.bump.as_ref().map(|_| self as &dyn HeightField)
+    }
+}
+
+impl<F: Field, G: Field> HeightField for SolidTexture<F, G> {
+    fn height(&self, ctx: &TextureEvalContext) -> f32 {
+        self.bump
+            .as_ref()
+            .map_or(0.0, |(g, a)| (a * eval_at(g, ctx.p, self.scale)) as f32)
     }
 }
 
@@ -334,8 +333,14 @@ impl<S: SurfaceShader, G: Field> SurfaceShader for WithBump<S, G> {
     fn shade(&self, ctx: &ShadingContext) -> SurfaceSample {
         self.inner.shade(ctx)
     }
-    fn height(&self, ctx: &ShadingContext) -> Option<f64> {
-        Some(self.amplitude * eval_at(&self.field, ctx.p_object, self.scale))
+    fn height(&self) -> Option<&dyn HeightField> {
+        Some(self)
+    }
+}
+
+impl<S: SurfaceShader, G: Field> HeightField for WithBump<S, G> {
+    fn height(&self, ctx: &TextureEvalContext) -> f32 {
+        (self.amplitude * eval_at(&self.field, ctx.p, self.scale)) as f32
     }
 }
 
@@ -355,28 +360,29 @@ mod tests {
         }
     }
 
+    /// The grey level of the filtered checker at `uv` with footprint `(∂u/∂x, ∂v/∂y)`.
+    fn grey(filter: bool, uv: [f32; 2], dudx: f32, dvdy: f32) -> f64 {
+        let mut ctx = ShadingContext::at_point(Vec3::ZERO, Vec3::new(0.0, 1.0, 0.0));
+        ctx.texture.uv = uv;
+        ctx.texture.dudx = dudx;
+        ctx.texture.dvdy = dvdy;
+        checker(filter).shade(&ctx).colour.x
+    }
+
     #[test]
     fn filtered_checker_averages_over_the_footprint() {
-        let mut ctx = ShadingContext::at_point(Vec3::ZERO, Vec3::new(0.0, 1.0, 0.0));
-        ctx.uv = [1.3, 0.2];
-        // No footprint: the point sample (odd square).
-        assert_eq!(checker(true).shade(&ctx).colour, Vec3::ONE);
-        // A footprint inside the square changes nothing.
-        ctx.dudx = 0.1;
-        ctx.dvdy = 0.1;
-        assert_eq!(checker(true).shade(&ctx).colour, Vec3::ONE);
-        // Along u only, [0.8, 1.8] is 0.8 odd; t = 0.5 lies in an even row.
-        ctx.uv = [1.3, 0.5];
-        ctx.dudx = 0.5;
-        ctx.dvdy = 0.0;
-        let c = checker(true).shade(&ctx).colour.x;
-        assert!((c - 0.8).abs() < 1e-12, "{c}");
+        let close = |c: f64, want: f64| assert!((c - want).abs() < 1e-6, "{c} vs {want}");
+        // No footprint: the point sample (odd square), exactly.
+        assert_eq!(grey(true, [1.3, 0.2], 0.0, 0.0), 1.0);
+        // A footprint inside the odd square keeps it.
+        close(grey(true, [1.3, 0.2], 0.1, 0.1), 1.0);
+        // Half-side 0.5 at (1.3, 1.5): u spans [0.8, 1.8] (0.8 odd), v spans [1, 2] (all
+        // odd), so the odd-square fraction is 0.8 + 1 − 2·0.8 = 0.2.
+        close(grey(true, [1.3, 1.5], 0.5, 0.0), 0.2);
         // A huge footprint blends to the mean.
-        ctx.dudx = 100.0;
-        ctx.dvdy = 100.0;
-        let c = checker(true).shade(&ctx).colour.x;
+        let c = grey(true, [1.3, 1.5], 100.0, 100.0);
         assert!((c - 0.5).abs() < 0.02, "{c}");
-        // Unfiltered, the same context point-samples (⌊1.3⌋ + ⌊0.5⌋ is odd).
-        assert_eq!(checker(false).shade(&ctx).colour, Vec3::ONE);
+        // Unfiltered, the same point is sampled (⌊1.3⌋ + ⌊1.5⌋ is even).
+        assert_eq!(grey(false, [1.3, 1.5], 100.0, 100.0), 0.0);
     }
 }

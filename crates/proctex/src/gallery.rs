@@ -1,6 +1,6 @@
 //! Comparison sheets of the noise kinds: each panel is rendered from a small graph document
 //! (TOML), compiled with the graph API exactly as a user's file is, and labelled with the
-//! built-in bitmap [`font`](crate::font).
+//! built-in bitmap [`font`].
 //!
 //! Layout of a sheet of `cols × rows` panels of `size` pixels: a [`GAP`]-pixel dark margin
 //! around and between panels and a [`CAPTION`]-pixel caption strip under each row, so the
@@ -25,7 +25,7 @@ pub const CAPTION: usize = 11;
 /// One labelled panel: a caption and the graph document that draws it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Panel {
-    /// The caption (upper case is drawn; see [`font`](crate::font) for the characters).
+    /// The caption (upper case is drawn; see [`font`] for the characters).
     pub caption: String,
     /// A complete graph document in TOML with one scalar output.
     pub graph: String,

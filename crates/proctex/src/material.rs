@@ -15,7 +15,8 @@
 //! colour output is used as it is, with negative and non-finite channels set to 0. A
 //! non-finite `kd`, `ks` or `h` falls back to its default. The bump strength defaults to
 //! [`DEFAULT_BUMP`] (world units per unit of `height`; the preview objects fit the unit
-//! sphere).
+//! sphere). The material is its own [`HeightField`]: the renderer bump-maps it with
+//! `proctex_textures::bump`.
 //!
 //! # Where the graph is evaluated
 //! The graph's point `(x, y, z, t)` comes from the hit through a [`MaterialMapping`]:
@@ -31,10 +32,10 @@
 //!
 //! `t` is the material's time ([`GraphMaterial::with_time`], default 0). The 2D mappings
 //! are `proctex_textures::mapping`'s; `uv` and the 2D mappings make `[0, 1]²` cover the
-//! object once, the square `proctex render` shows. The object-space normal for `triplanar`
-//! is the world normal brought back by the object's transform
-//! ([`GraphMaterial::with_placement`]; exact for rotations, translations and uniform
-//! scales, and the identity when no placement is given).
+//! object once, the square `proctex render` shows. Everything is read from the hit's
+//! object-space texture context ([`ShadingContext::texture`]); the object-space normal for
+//! `triplanar` is the world normal brought back by the object's transform (exact in
+//! direction for rotations, translations and uniform scales).
 //!
 //! # Footprints
 //! Point-sampled by default (the renderer's supersampling is the antialiasing). With
@@ -72,8 +73,9 @@ use std::str::FromStr;
 use proctex_fields::Points;
 use proctex_graph::program::{Footprint, Program, Scratch};
 use proctex_graph::{CompiledOutput, Graph, Role};
-use proctex_render::{ShadingContext, SurfaceSample, SurfaceShader, Transform, Vec3};
+use proctex_render::{ShadingContext, SurfaceSample, SurfaceShader, Vec3};
 use proctex_tables::Footprint as UvFootprint;
+use proctex_textures::bump::HeightField;
 use proctex_textures::context::TextureEvalContext;
 use proctex_textures::mapping::{
     CylindricalMapping, Mapping2D, PlanarMapping, SphericalMapping, TexCoord2D,
@@ -193,7 +195,6 @@ pub struct GraphMaterial {
     mapping: MaterialMapping,
     bump: f64,
     time: f32,
-    placement: Transform,
     footprint: bool,
 }
 
@@ -239,10 +240,6 @@ fn scalar_output(graph: &Graph, role: Role) -> Result<Option<Program>, MaterialE
     }
 }
 
-fn v3(p: Vec3) -> [f32; 3] {
-    [p.x as f32, p.y as f32, p.z as f32]
-}
-
 impl GraphMaterial {
     /// The material of `graph`: colour from the `base_color` role (`color`, else the first
     /// colour output, else the first output), `kD`, `kS`, `h` from the roles `kd`, `ks`, `h`
@@ -274,7 +271,6 @@ impl GraphMaterial {
             mapping: MaterialMapping::Solid,
             bump: DEFAULT_BUMP,
             time: 0.0,
-            placement: Transform::IDENTITY,
             footprint: false,
         })
     }
@@ -305,14 +301,6 @@ impl GraphMaterial {
         self
     }
 
-    /// The same material placed on an object with object → world transform `t` (used to
-    /// bring the world normal into object space for the triplanar blend).
-    #[must_use]
-    pub fn with_placement(mut self, t: Transform) -> Self {
-        self.placement = t;
-        self
-    }
-
     /// The same material filtered over each camera sample's footprint (see the
     /// [module docs](self)) when `on`; point-sampled otherwise (the default).
     #[must_use]
@@ -333,21 +321,17 @@ impl GraphMaterial {
         self.height.is_some() && self.bump != 0.0
     }
 
-    /// The graph points for a hit, their weights and their footprint widths: one point
-    /// with weight 1, or three for triplanar. Returns the number of points used.
-    fn points(&self, ctx: &ShadingContext) -> Sampled {
+    /// The graph points for a texture context (object space), their weights and their
+    /// footprint widths: one point with weight 1, or three for triplanar.
+    fn points(&self, ctx: &TextureEvalContext) -> Sampled {
         let t = self.time;
-        let p = v3(ctx.p_object);
-        // The screen derivatives of the object-space point (rotations and translations keep
-        // lengths; the placement's inverse undoes a scale); zero when point-sampled.
-        let (dpdx, dpdy) = if self.footprint {
-            (
-                v3(self.placement.inv_vector(ctx.dpdx)),
-                v3(self.placement.inv_vector(ctx.dpdy)),
-            )
-        } else {
-            ([0.0; 3], [0.0; 3])
-        };
+        let p = ctx.p;
+        // The screen derivatives of the object-space point; zero when point-sampled.
+        let mut tctx = *ctx;
+        if !self.footprint {
+            tctx.dpdx = [0.0; 3];
+            tctx.dpdy = [0.0; 3];
+        }
         let uv_width = |f: &UvFootprint| f32::hypot(f.dudx, f.dvdx).max(f32::hypot(f.dudy, f.dvdy));
         let one = |tc: TexCoord2D| Sampled {
             pts: [[tc.uv[0], tc.uv[1], 0.0, t], [0.0; 4], [0.0; 4]],
@@ -355,23 +339,20 @@ impl GraphMaterial {
             widths: [uv_width(&tc.footprint), 0.0, 0.0],
             n: 1,
         };
-        let mut tctx = TextureEvalContext::at_point(p, v3(ctx.n_shading));
-        tctx.dpdx = dpdx;
-        tctx.dpdy = dpdy;
         match self.mapping {
             MaterialMapping::Solid => Sampled {
                 pts: [[p[0], p[1], p[2], t], [0.0; 4], [0.0; 4]],
                 weights: [1.0, 0.0, 0.0],
-                widths: [length(dpdx).max(length(dpdy)), 0.0, 0.0],
+                widths: [length(tctx.dpdx).max(length(tctx.dpdy)), 0.0, 0.0],
                 n: 1,
             },
             MaterialMapping::Uv => one(TexCoord2D {
-                uv: [ctx.uv[0] as f32, ctx.uv[1] as f32],
+                uv: ctx.uv,
                 footprint: UvFootprint {
-                    dudx: ctx.dudx as f32,
-                    dvdx: ctx.dvdx as f32,
-                    dudy: ctx.dudy as f32,
-                    dvdy: ctx.dvdy as f32,
+                    dudx: ctx.dudx,
+                    dvdx: ctx.dvdx,
+                    dudy: ctx.dudy,
+                    dvdy: ctx.dvdy,
                 },
             }),
             MaterialMapping::Planar => {
@@ -384,10 +365,6 @@ impl GraphMaterial {
                 one(CylindricalMapping::new(to_local).map(&tctx))
             }
             MaterialMapping::Triplanar => {
-                let n = self.placement.inv_vector(ctx.n_shading);
-                let mut tctx = TextureEvalContext::at_point(p, v3(n));
-                tctx.dpdx = dpdx;
-                tctx.dpdy = dpdy;
                 let three = TriplanarMapping::default().map3(&tctx);
                 let mut s = Sampled {
                     pts: [[0.0f32; 4]; 3],
@@ -452,7 +429,7 @@ fn finite_or(v: Option<f64>, default: f64) -> f64 {
 
 impl SurfaceShader for GraphMaterial {
     fn shade(&self, ctx: &ShadingContext) -> SurfaceSample {
-        let s = self.points(ctx);
+        let s = self.points(&ctx.texture);
         let c = self.value(&self.colour.program, &s);
         let colour = if self.colour.program.channels() == 1 {
             let v = f64::from(c[0]);
@@ -483,13 +460,23 @@ impl SurfaceShader for GraphMaterial {
         SurfaceSample::new(colour, kd, ks, h)
     }
 
-    fn height(&self, ctx: &ShadingContext) -> Option<f64> {
+    fn height(&self) -> Option<&dyn HeightField> {
+        self.has_bump().then_some(self as &dyn HeightField)
+    }
+}
+
+impl HeightField for GraphMaterial {
+    /// `strength · height` at the context (0 where it is not finite or there is no bump).
+    fn height(&self, ctx: &TextureEvalContext) -> f32 {
         if !self.has_bump() {
-            return None;
+            return 0.0;
         }
         let s = self.points(ctx);
-        let b = self.scalar(&self.height, &s)?;
-        let b = self.bump * b;
-        Some(if b.is_finite() { b } else { 0.0 })
+        let b = self.scalar(&self.height, &s).map_or(0.0, |b| self.bump * b);
+        if b.is_finite() {
+            b as f32
+        } else {
+            0.0
+        }
     }
 }

@@ -262,7 +262,7 @@ pub fn graph_preview_scene_turned(
     };
     let turn = Transform::rotate_axis(0, pitch).then_after(&Transform::rotate_axis(1, yaw));
     let placement = turn.then_after(&placement);
-    let m: Arc<dyn SurfaceShader> = Arc::new(material.clone().with_placement(placement));
+    let m: Arc<dyn SurfaceShader> = Arc::new(material.clone());
     scene.objects[0] = Object::new(shape, placement, m);
     if unlit {
         scene.lights.clear();

@@ -136,7 +136,7 @@ fn uv_and_spherical_mappings_evaluate_at_the_surface_coordinates() {
     let phi = (-p.z).atan2(p.x).rem_euclid(std::f64::consts::TAU);
     let u = phi / std::f64::consts::TAU;
     let v = 1.0 - p.y.acos() / std::f64::consts::PI;
-    ctx.uv = [u, v];
+    ctx.texture.uv = [u as f32, v as f32];
     let uv = GraphMaterial::new(&g)
         .unwrap()
         .with_mapping(MaterialMapping::Uv);
@@ -152,16 +152,18 @@ fn uv_and_spherical_mappings_evaluate_at_the_surface_coordinates() {
     let pole = ShadingContext::at_point(Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
     let want = program.eval_point([0.0, 1.0, 0.0, 0.0]);
     assert_eq!(sph.shade(&pole).colour.x, f64::from(want[0]));
-    assert!(sph.height(&pole).unwrap().is_finite());
+    let field = SurfaceShader::height(&sph).expect("bumpy has a height");
+    assert!(field.height(&pole.texture).is_finite());
     // The bump is strength × height.
     let h = g
         .output(Some("height"))
         .unwrap()
         .program
         .eval_point([0.0, 1.0, 0.0, 0.0])[0];
-    let b = sph.clone().with_bump(0.5).height(&pole).unwrap();
-    assert_eq!(b, 0.5 * f64::from(h));
-    assert_eq!(sph.with_bump(0.0).height(&pole), None);
+    let half = sph.clone().with_bump(0.5);
+    let b = SurfaceShader::height(&half).unwrap().height(&pole.texture);
+    assert_eq!(b, (0.5 * f64::from(h)) as f32);
+    assert!(SurfaceShader::height(&sph.with_bump(0.0)).is_none());
 }
 
 #[test]
@@ -466,8 +468,8 @@ fn a_material_footprint_from_ray_differentials_filters_and_zero_is_point_samplin
         // No differentials: a zero footprint, the point-sampled colour bit for bit.
         assert_eq!(m.shade(&ctx).colour, filtered.shade(&ctx).colour);
         // One whole checker period (two squares of 1/8) along both axes: mid grey.
-        ctx.dpdx = Vec3::new(0.25, 0.0, 0.0);
-        ctx.dpdy = Vec3::new(0.0, 0.25, 0.0);
+        ctx.texture.dpdx = [0.25, 0.0, 0.0];
+        ctx.texture.dpdy = [0.0, 0.25, 0.0];
         let c = filtered.shade(&ctx).colour;
         assert!((c.x - 0.5).abs() < 1e-5, "{c:?}");
         let point = m.shade(&ctx).colour.x;
