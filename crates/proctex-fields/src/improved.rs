@@ -344,22 +344,13 @@ impl ImprovedPerlin {
                 .collect(),
         )
     }
-    /// Scales the domain: the lattice spacing becomes `1 / frequency`.
-    #[must_use]
-    pub fn with_frequency(mut self, frequency: f32) -> Self {
-        self.frequency = frequency;
-        self
-    }
+    lattice_parameters!(frequency, dims);
+
     /// Makes the noise periodic: `period[a]` cells along axis `a` (0 = the inherent 256).
     #[must_use]
     pub fn with_period(mut self, period: [u32; 4]) -> Self {
         self.period = Period(period);
         self
-    }
-    /// Number of dimensions.
-    #[must_use]
-    pub fn dims(&self) -> usize {
-        self.dims
     }
     /// Where the permutation comes from.
     #[must_use]

@@ -113,3 +113,43 @@ macro_rules! written_out {
         )*
     }};
 }
+
+/// The lattice parameters' builders and accessors, written once for every noise type that
+/// has them, inside its inherent `impl` (fields `frequency: f32`, `period: Period`,
+/// `dims: usize`): `frequency` gives `with_frequency` (the lattice spacing becomes
+/// `1 / frequency`), `period` gives `with_period` (`period[a]` cells along axis `a`,
+/// 0 = not periodic) and the `period` accessor, `dims` the `dims` accessor.
+macro_rules! lattice_parameters {
+    (frequency) => {
+        /// Scales the domain: the lattice spacing becomes `1 / frequency`.
+        #[must_use]
+        pub fn with_frequency(mut self, frequency: f32) -> Self {
+            self.frequency = frequency;
+            self
+        }
+    };
+    (period) => {
+        /// Makes the noise periodic: `period[a]` lattice cells along axis `a` (0 = not
+        /// periodic); it repeats every `period[a] / frequency` units.
+        #[must_use]
+        pub fn with_period(mut self, period: [u32; 4]) -> Self {
+            self.period = $crate::tiling::Period(period);
+            self
+        }
+        /// The period per axis in cells (0 = not periodic).
+        #[must_use]
+        pub fn period(&self) -> [u32; 4] {
+            self.period.0
+        }
+    };
+    (dims) => {
+        /// Number of dimensions.
+        #[must_use]
+        pub fn dims(&self) -> usize {
+            self.dims
+        }
+    };
+    ($($what:ident),+) => {
+        $(lattice_parameters!($what);)+
+    };
+}

@@ -140,25 +140,7 @@ impl Perlin {
         self
     }
 
-    /// Scales the domain: the lattice spacing becomes `1 / frequency`.
-    #[must_use]
-    pub fn with_frequency(mut self, frequency: f32) -> Self {
-        self.frequency = frequency;
-        self
-    }
-
-    /// Makes the noise periodic: `period[a]` lattice cells along axis `a` (0 = not periodic).
-    #[must_use]
-    pub fn with_period(mut self, period: [u32; 4]) -> Self {
-        self.period = Period(period);
-        self
-    }
-
-    /// Number of dimensions.
-    #[must_use]
-    pub fn dims(&self) -> usize {
-        self.dims
-    }
+    lattice_parameters!(frequency, period, dims);
 
     /// Guaranteed output bounds `±(1 + √n)`.
     #[must_use]

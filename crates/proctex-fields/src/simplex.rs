@@ -322,17 +322,8 @@ impl Simplex {
         });
         out
     }
-    /// Scales the domain.
-    #[must_use]
-    pub fn with_frequency(mut self, frequency: f32) -> Self {
-        self.frequency = frequency;
-        self
-    }
-    /// Number of dimensions.
-    #[must_use]
-    pub fn dims(&self) -> usize {
-        self.dims
-    }
+    lattice_parameters!(frequency, dims);
+
     /// Guaranteed output bounds (see the module documentation).
     #[must_use]
     pub fn output_range(&self) -> (f32, f32) {

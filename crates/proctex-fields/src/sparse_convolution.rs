@@ -372,20 +372,7 @@ impl SparseConvolution {
         })
     }
 
-    /// Makes the noise periodic: `period[a]` cells along axis `a` (0 = not periodic; z is
-    /// used in 3D only, t never). The noise repeats every `period[a] / frequency` units,
-    /// exactly (module docs, "Tiling").
-    #[must_use]
-    pub fn with_period(mut self, period: [u32; 4]) -> Self {
-        self.period = Period(period);
-        self
-    }
-
-    /// The period per axis in cells (0 = not periodic).
-    #[must_use]
-    pub fn period(&self) -> [u32; 4] {
-        self.period.0
-    }
+    lattice_parameters!(frequency, period);
 
     /// Replaces the radial kernel (keeps the normalisation choice).
     #[must_use]
@@ -398,13 +385,6 @@ impl SparseConvolution {
         } else {
             self
         }
-    }
-
-    /// Scales the domain: the filter radius (and cell size) becomes `1 / frequency`.
-    #[must_use]
-    pub fn with_frequency(mut self, frequency: f32) -> Self {
-        self.frequency = frequency;
-        self
     }
 
     /// Divides the output by `√Var`, giving zero mean and unit variance.

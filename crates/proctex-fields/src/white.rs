@@ -121,23 +121,8 @@ impl WhiteNoise {
         self.scheme = scheme;
         self
     }
-    /// Scales the domain: cells of size `1 / frequency`.
-    #[must_use]
-    pub fn with_frequency(mut self, frequency: f32) -> Self {
-        self.frequency = frequency;
-        self
-    }
-    /// Makes the noise periodic: `period[a]` cells along axis `a` (0 = not periodic).
-    #[must_use]
-    pub fn with_period(mut self, period: [u32; 4]) -> Self {
-        self.period = Period(period);
-        self
-    }
-    /// Number of dimensions.
-    #[must_use]
-    pub fn dims(&self) -> usize {
-        self.dims
-    }
+    lattice_parameters!(frequency, period, dims);
+
     /// Guaranteed output bounds.
     #[must_use]
     pub fn output_range(&self) -> (f32, f32) {

@@ -418,12 +418,7 @@ impl Worley {
         };
         self
     }
-    /// Scales the domain (cells per unit).
-    #[must_use]
-    pub fn with_frequency(mut self, frequency: f32) -> Self {
-        self.frequency = frequency;
-        self
-    }
+    lattice_parameters!(frequency);
     /// Sets the search radius `r` (1 or 2, clamped): `(2r + 1)ᴰ` cells are visited. Without
     /// it the radius is automatic ([`Worley::search_radius`]).
     #[must_use]
