@@ -508,6 +508,12 @@ impl<'d> NodeCtx<'_, 'd> {
             .key(key)
     }
 
+    /// The error for a choice word no declaration maps (the validator and [`Self::choice`]
+    /// refuse words outside the list first, so this names a node whose mapping lacks one).
+    pub(crate) fn unknown_choice(&self, key: &str, word: &str) -> GraphError {
+        self.error(key, format!("no value is declared for the word \"{word}\""))
+    }
+
     fn default(&self, key: &str) -> DefaultValue {
         self.spec
             .param(key)

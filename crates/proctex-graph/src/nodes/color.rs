@@ -11,6 +11,15 @@ use crate::registry::{
     DefaultValue as D, InputType, NodeSpec, OutputRule, ParamKind as K, ParamSpec, RangeRule,
 };
 
+choices! {
+    /// How a colour ramp blends between its stops.
+    RAMP_INTERPOLATIONS, fn ramp_interpolation(ctx) -> RampInterpolation {
+        "linear" => RampInterpolation::Linear,
+        "smooth" => RampInterpolation::Smooth,
+        "constant" => RampInterpolation::Constant,
+    }
+}
+
 pub(crate) static COLOR_RAMP: NodeSpec = NodeSpec {
     name: "color_ramp",
     family: "colour",
@@ -36,7 +45,7 @@ pub(crate) static COLOR_RAMP: NodeSpec = NodeSpec {
         },
         ParamSpec {
             name: "interpolation",
-            kind: K::Choice(&["linear", "smooth", "constant"]),
+            kind: K::Choice(RAMP_INTERPOLATIONS),
             default: D::Choice("linear"),
             doc: "blend between stops",
         },
@@ -53,11 +62,7 @@ pub(crate) static COLOR_RAMP: NodeSpec = NodeSpec {
 };
 
 fn compile_ramp(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
-    let interp = match ctx.choice("interpolation")? {
-        "smooth" => RampInterpolation::Smooth,
-        "constant" => RampInterpolation::Constant,
-        _ => RampInterpolation::Linear,
-    };
+    let interp = ramp_interpolation(ctx, "interpolation")?;
     let ramp = ColorRamp::new(ctx.stops("stops")?, interp, ctx.flag("repeat")?).map_err(|m| {
         GraphError::new(ErrorKind::InvalidValue, m)
             .node(ctx.name())

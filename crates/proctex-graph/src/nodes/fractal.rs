@@ -9,6 +9,16 @@ use crate::registry::{
     DefaultValue as D, InputType, NodeSpec, OutputRule, ParamKind as K, ParamSpec, RangeRule,
 };
 
+choices! {
+    /// The fractal sums, each its parameters' constructor for a number of octaves.
+    FRACTAL_KINDS, fn fractal_kind(ctx) -> fn(usize) -> FractalParams {
+        "fbm" => FractalParams::fbm,
+        "turbulence" => FractalParams::turbulence,
+        "ridged" => FractalParams::ridged,
+        "hybrid" => FractalParams::hybrid,
+    }
+}
+
 pub(crate) static FRACTAL: NodeSpec = NodeSpec {
     name: "fractal",
     family: "combiners",
@@ -30,7 +40,7 @@ pub(crate) static FRACTAL: NodeSpec = NodeSpec {
         },
         ParamSpec {
             name: "kind",
-            kind: K::Choice(&["fbm", "turbulence", "ridged", "hybrid"]),
+            kind: K::Choice(FRACTAL_KINDS),
             default: D::Choice("fbm"),
             doc: "signed sum (fbm), sum of absolute values (turbulence), or Musgrave's ridged and hybrid multifractals",
         },
@@ -76,12 +86,7 @@ pub(crate) static FRACTAL: NodeSpec = NodeSpec {
 
 fn compile_fractal(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
     let octaves = ctx.integer("octaves")? as usize;
-    let mut params = match ctx.choice("kind")? {
-        "turbulence" => FractalParams::turbulence(octaves),
-        "ridged" => FractalParams::ridged(octaves),
-        "hybrid" => FractalParams::hybrid(octaves),
-        _ => FractalParams::fbm(octaves),
-    };
+    let mut params = fractal_kind(ctx, "kind")?(octaves);
     params.kind = match params.kind {
         FractalKind::Ridged { offset, .. } => FractalKind::Ridged {
             offset: if ctx.has("offset") {

@@ -14,7 +14,34 @@ use crate::registry::{
     DefaultValue as D, NodeSpec, OutputRule, ParamKind as K, ParamSpec, RangeRule,
 };
 
-const WRAPS: &[&str] = &["repeat", "clamp", "mirror"];
+choices! {
+    /// The table's interpolation.
+    INTERPOLATIONS, fn interpolation(ctx) -> Interpolation {
+        "nearest" => Interpolation::Nearest,
+        "bilinear" => Interpolation::Bilinear,
+        "catmull_rom" => Interpolation::CatmullRom,
+        "bspline" => Interpolation::BSpline,
+    }
+}
+
+choices! {
+    /// The wrap modes of an axis.
+    WRAPS, fn wrap(ctx) -> Wrap {
+        "repeat" => Wrap::Repeat,
+        "clamp" => Wrap::Clamp,
+        "mirror" => Wrap::Mirror,
+    }
+}
+
+choices! {
+    /// How integer colour values are decoded (`None`: sRGB for 8-bit colour, linear
+    /// otherwise).
+    COLOR_SPACES, fn color_space(ctx) -> Option<ColorSpace> {
+        "auto" => None,
+        "srgb" => Some(ColorSpace::Srgb),
+        "linear" => Some(ColorSpace::Linear),
+    }
+}
 
 pub(crate) static IMAGE: NodeSpec = NodeSpec {
     name: "image",
@@ -35,7 +62,7 @@ pub(crate) static IMAGE: NodeSpec = NodeSpec {
         },
         ParamSpec {
             name: "interpolation",
-            kind: K::Choice(&["nearest", "bilinear", "catmull_rom", "bspline"]),
+            kind: K::Choice(INTERPOLATIONS),
             default: D::Choice("bilinear"),
             doc:
                 "nearest (blocky), bilinear (C0), Catmull-Rom (C1), prefiltered cubic B-spline (C2)",
@@ -60,7 +87,7 @@ pub(crate) static IMAGE: NodeSpec = NodeSpec {
         },
         ParamSpec {
             name: "color_space",
-            kind: K::Choice(&["auto", "srgb", "linear"]),
+            kind: K::Choice(COLOR_SPACES),
             default: D::Choice("auto"),
             doc: "how integer colour values are decoded: auto = sRGB for 8-bit colour, \
                   linear otherwise",
@@ -71,38 +98,21 @@ pub(crate) static IMAGE: NodeSpec = NodeSpec {
     compile: compile_image,
 };
 
-fn wrap_of(word: &str) -> Wrap {
-    match word {
-        "clamp" => Wrap::Clamp,
-        "mirror" => Wrap::Mirror,
-        _ => Wrap::Repeat,
-    }
-}
-
 fn compile_image(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
     let path = ctx.text("path")?.to_owned();
-    let interpolation = match ctx.choice("interpolation")? {
-        "nearest" => Interpolation::Nearest,
-        "catmull_rom" => Interpolation::CatmullRom,
-        "bspline" => Interpolation::BSpline,
-        _ => Interpolation::Bilinear,
-    };
-    let both = wrap_of(ctx.choice("wrap")?);
+    let interpolation = interpolation(ctx, "interpolation")?;
+    let both = wrap(ctx, "wrap")?;
     let u = if ctx.has("wrap_u") {
-        wrap_of(ctx.choice("wrap_u")?)
+        wrap(ctx, "wrap_u")?
     } else {
         both
     };
     let v = if ctx.has("wrap_v") {
-        wrap_of(ctx.choice("wrap_v")?)
+        wrap(ctx, "wrap_v")?
     } else {
         both
     };
-    let color_space = match ctx.choice("color_space")? {
-        "srgb" => Some(ColorSpace::Srgb),
-        "linear" => Some(ColorSpace::Linear),
-        _ => None,
-    };
+    let color_space = color_space(ctx, "color_space")?;
     let file = ctx
         .file(&path)
         .map_err(|e| e.node(ctx.name()).key("path"))?;

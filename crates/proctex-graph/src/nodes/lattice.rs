@@ -101,6 +101,34 @@ fn dims(ctx: &NodeCtx<'_, '_>) -> Result<usize, GraphError> {
     Ok(ctx.integer("dimensions")?.clamp(1, 4) as usize)
 }
 
+choices! {
+    /// White noise's hashing schemes.
+    WHITE_SCHEMES, fn white_scheme(ctx) -> WhiteScheme {
+        "hash" => WhiteScheme::Hash,
+        "table" => WhiteScheme::Table,
+    }
+}
+
+choices! {
+    /// Value noise's interpolations (`smoothstep` is the cubic weight).
+    VALUE_INTERPOLATIONS, fn value_interpolation(ctx) -> ValueInterp {
+        "nearest" => ValueInterp::Nearest,
+        "linear" => ValueInterp::Linear,
+        "smoothstep" => ValueInterp::Cubic,
+        "quintic" => ValueInterp::Quintic,
+        "catmull_rom" => ValueInterp::CatmullRom,
+        "bspline" => ValueInterp::BSpline,
+    }
+}
+
+choices! {
+    /// The weight functions of Perlin's 1985 noise.
+    FADES, fn fade(ctx) -> Fade {
+        "cubic" => Fade::Cubic,
+        "quintic" => Fade::Quintic,
+    }
+}
+
 pub(crate) static WHITE: NodeSpec = NodeSpec {
     name: "white",
     family: "sources",
@@ -115,7 +143,7 @@ pub(crate) static WHITE: NodeSpec = NodeSpec {
         DIMENSIONS,
         ParamSpec {
             name: "scheme",
-            kind: K::Choice(&["hash", "table"]),
+            kind: K::Choice(WHITE_SCHEMES),
             default: D::Choice("hash"),
             doc: "integer hash, or the classic permutation tables",
         },
@@ -127,10 +155,7 @@ pub(crate) static WHITE: NodeSpec = NodeSpec {
 };
 
 fn compile_white(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
-    let scheme = match ctx.choice("scheme")? {
-        "table" => WhiteScheme::Table,
-        _ => WhiteScheme::Hash,
-    };
+    let scheme = white_scheme(ctx, "scheme")?;
     let n = WhiteNoise::new(ctx.seed(), dims(ctx)?)
         .with_scheme(scheme)
         .with_frequency(ctx.number("frequency")?)
@@ -152,14 +177,7 @@ pub(crate) static VALUE: NodeSpec = NodeSpec {
         DIMENSIONS,
         ParamSpec {
             name: "interpolation",
-            kind: K::Choice(&[
-                "nearest",
-                "linear",
-                "smoothstep",
-                "quintic",
-                "catmull_rom",
-                "bspline",
-            ]),
+            kind: K::Choice(VALUE_INTERPOLATIONS),
             default: D::Choice("smoothstep"),
             doc: "how lattice values are blended (bspline is C2 but does not interpolate)",
         },
@@ -171,14 +189,7 @@ pub(crate) static VALUE: NodeSpec = NodeSpec {
 };
 
 fn compile_value(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
-    let interp = match ctx.choice("interpolation")? {
-        "nearest" => ValueInterp::Nearest,
-        "linear" => ValueInterp::Linear,
-        "quintic" => ValueInterp::Quintic,
-        "catmull_rom" => ValueInterp::CatmullRom,
-        "bspline" => ValueInterp::BSpline,
-        _ => ValueInterp::Cubic,
-    };
+    let interp = value_interpolation(ctx, "interpolation")?;
     let n = ValueNoise::new(ctx.seed(), dims(ctx)?)
         .with_interp(interp)
         .with_frequency(ctx.number("frequency")?)
@@ -207,7 +218,7 @@ pub(crate) static PERLIN: NodeSpec = NodeSpec {
         },
         ParamSpec {
             name: "fade",
-            kind: K::Choice(&["cubic", "quintic"]),
+            kind: K::Choice(FADES),
             default: D::Choice("cubic"),
             doc: "weight function of the 1985 variant: its cubic or the quintic",
         },
@@ -252,10 +263,7 @@ fn compile_perlin(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
             "permutation applies to variant = \"improved\" only".into(),
         ));
     }
-    let fade = match ctx.choice("fade")? {
-        "quintic" => Fade::Quintic,
-        _ => Fade::Cubic,
-    };
+    let fade = fade(ctx, "fade")?;
     let n = Perlin::new(ctx.seed(), d)
         .with_fade(fade)
         .with_frequency(frequency)

@@ -5,6 +5,38 @@
 
 use crate::registry::NodeSpec;
 
+/// A choice parameter declared once: its words (the list the spec gives
+/// `ParamKind::Choice`, in the order the docs show) and the value each word selects, read by
+/// a generated function — so the list and the mapping cannot drift apart and no word falls
+/// through to a default. The values may read other parameters through the named context.
+///
+/// ```text
+/// choices! {
+///     /// Doc of the word list.
+///     WORDS, fn read(ctx) -> Type { "word" => value, … }
+/// }
+/// ```
+macro_rules! choices {
+    (
+        $(#[$doc:meta])*
+        $words:ident, fn $read:ident($ctx:ident) -> $T:ty { $($w:literal => $v:expr),+ $(,)? }
+    ) => {
+        $(#[$doc])*
+        const $words: &[&str] = &[$($w),+];
+
+        /// The value selected by the choice parameter `key` (its words: the list above).
+        fn $read(
+            $ctx: &crate::compile::NodeCtx<'_, '_>,
+            key: &str,
+        ) -> Result<$T, crate::error::GraphError> {
+            Ok(match $ctx.choice(key)? {
+                $($w => $v,)+
+                other => return Err($ctx.unknown_choice(key, other)),
+            })
+        }
+    };
+}
+
 mod color;
 mod filtered_pattern;
 mod fractal;

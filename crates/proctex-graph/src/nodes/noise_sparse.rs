@@ -28,6 +28,70 @@ fn invalid(ctx: &NodeCtx<'_, '_>, key: &str, msg: impl core::fmt::Display) -> Gr
         .key(key)
 }
 
+choices! {
+    /// Worley's outputs.
+    WORLEY_OUTPUTS, fn worley_output(ctx) -> WorleyOutput {
+        "f1" => WorleyOutput::F1,
+        "f2" => WorleyOutput::F2,
+        "f2_minus_f1" => WorleyOutput::F2MinusF1,
+        "cell" => WorleyOutput::CellValue,
+    }
+}
+
+choices! {
+    /// Worley's distance metrics (Minkowski's exponent from `exponent`).
+    METRICS, fn metric(ctx) -> Metric {
+        "euclidean" => Metric::Euclidean,
+        "squared" => Metric::SquaredEuclidean,
+        "manhattan" => Metric::Manhattan,
+        "chebyshev" => Metric::Chebyshev,
+        "minkowski" => Metric::Minkowski(ctx.number("exponent")?),
+    }
+}
+
+choices! {
+    /// Worley's feature-point processes (Poisson's mean from `density`).
+    FEATURE_POINTS, fn feature_points(ctx) -> FeaturePoints {
+        "cubic" => FeaturePoints::Cubic,
+        "tetrahedral" => FeaturePoints::Tetrahedral,
+        "poisson" => FeaturePoints::Poisson {
+            mean: ctx.number("density")?,
+        },
+    }
+}
+
+choices! {
+    /// Sparse convolution's radial kernels (the Gaussian's width from `sigma`).
+    SPARSE_KERNELS, fn sparse_kernel(ctx) -> SparseKernel {
+        "quartic" => SparseKernel::Quartic,
+        "cosine" => SparseKernel::Cosine,
+        "gaussian" => SparseKernel::GaussianWindowed {
+            sigma: ctx.number("sigma")?,
+        },
+    }
+}
+
+choices! {
+    /// Fourier synthesis's spectra (`beta`, or the band `f0`..`f1`).
+    SPECTRA, fn spectrum(ctx) -> Spectrum {
+        "power_law" => Spectrum::PowerLaw {
+            beta: ctx.number("beta")?,
+        },
+        "band_pass" => Spectrum::BandPass {
+            f0: ctx.number("f0")?,
+            f1: ctx.number("f1")?,
+        },
+    }
+}
+
+choices! {
+    /// Fourier synthesis's coefficient moduli.
+    AMPLITUDES, fn amplitudes(ctx) -> Amplitudes {
+        "fixed" => Amplitudes::Fixed,
+        "rayleigh" => Amplitudes::Rayleigh,
+    }
+}
+
 pub(crate) static WORLEY: NodeSpec = NodeSpec {
     name: "worley",
     family: "sources",
@@ -42,19 +106,13 @@ pub(crate) static WORLEY: NodeSpec = NodeSpec {
         DIMENSIONS_23,
         ParamSpec {
             name: "output",
-            kind: K::Choice(&["f1", "f2", "f2_minus_f1", "cell"]),
+            kind: K::Choice(WORLEY_OUTPUTS),
             default: D::Choice("f1"),
             doc: "which feature distance (or the cell value)",
         },
         ParamSpec {
             name: "metric",
-            kind: K::Choice(&[
-                "euclidean",
-                "squared",
-                "manhattan",
-                "chebyshev",
-                "minkowski",
-            ]),
+            kind: K::Choice(METRICS),
             default: D::Choice("euclidean"),
             doc: "distance metric",
         },
@@ -69,7 +127,7 @@ pub(crate) static WORLEY: NodeSpec = NodeSpec {
         },
         ParamSpec {
             name: "points",
-            kind: K::Choice(&["cubic", "tetrahedral", "poisson"]),
+            kind: K::Choice(FEATURE_POINTS),
             default: D::Choice("cubic"),
             doc: "feature-point process",
         },
@@ -104,26 +162,9 @@ pub(crate) static WORLEY: NodeSpec = NodeSpec {
 };
 
 fn compile_worley(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
-    let metric = match ctx.choice("metric")? {
-        "squared" => Metric::SquaredEuclidean,
-        "manhattan" => Metric::Manhattan,
-        "chebyshev" => Metric::Chebyshev,
-        "minkowski" => Metric::Minkowski(ctx.number("exponent")?),
-        _ => Metric::Euclidean,
-    };
-    let output = match ctx.choice("output")? {
-        "f2" => WorleyOutput::F2,
-        "f2_minus_f1" => WorleyOutput::F2MinusF1,
-        "cell" => WorleyOutput::CellValue,
-        _ => WorleyOutput::F1,
-    };
-    let points = match ctx.choice("points")? {
-        "tetrahedral" => FeaturePoints::Tetrahedral,
-        "poisson" => FeaturePoints::Poisson {
-            mean: ctx.number("density")?,
-        },
-        _ => FeaturePoints::Cubic,
-    };
+    let metric = metric(ctx, "metric")?;
+    let output = worley_output(ctx, "output")?;
+    let points = feature_points(ctx, "points")?;
     if points == FeaturePoints::Tetrahedral {
         ctx.check_tileable(
             "tetrahedral worley cells (a skewed lattice scaled by an irrational factor) have no \
@@ -179,7 +220,7 @@ pub(crate) static SPARSE_CONVOLUTION: NodeSpec = NodeSpec {
         },
         ParamSpec {
             name: "kernel",
-            kind: K::Choice(&["quartic", "cosine", "gaussian"]),
+            kind: K::Choice(SPARSE_KERNELS),
             default: D::Choice("quartic"),
             doc: "(1 − r²)², (1 + cos πr)/2, or a Gaussian windowed by the raised cosine",
         },
@@ -207,13 +248,7 @@ pub(crate) static SPARSE_CONVOLUTION: NodeSpec = NodeSpec {
 
 fn compile_sparse(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
     let period = period_of(ctx, ctx.number("frequency")?, 1)?;
-    let kernel = match ctx.choice("kernel")? {
-        "cosine" => SparseKernel::Cosine,
-        "gaussian" => SparseKernel::GaussianWindowed {
-            sigma: ctx.number("sigma")?,
-        },
-        _ => SparseKernel::Quartic,
-    };
+    let kernel = sparse_kernel(ctx, "kernel")?;
     let mut n = SparseConvolution::new(
         ctx.seed(),
         ctx.integer("dimensions")? as usize,
@@ -376,7 +411,7 @@ pub(crate) static FOURIER: NodeSpec = NodeSpec {
         },
         ParamSpec {
             name: "spectrum",
-            kind: K::Choice(&["power_law", "band_pass"]),
+            kind: K::Choice(SPECTRA),
             default: D::Choice("power_law"),
             doc: "P(f) = f^−β, or 1 on [f0, f1]",
         },
@@ -409,7 +444,7 @@ pub(crate) static FOURIER: NodeSpec = NodeSpec {
         },
         ParamSpec {
             name: "amplitudes",
-            kind: K::Choice(&["fixed", "rayleigh"]),
+            kind: K::Choice(AMPLITUDES),
             default: D::Choice("fixed"),
             doc: "fixed moduli (random phases only) or complex Gaussian coefficients",
         },
@@ -429,19 +464,8 @@ pub(crate) static FOURIER: NodeSpec = NodeSpec {
 };
 
 fn compile_fourier(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
-    let spectrum = match ctx.choice("spectrum")? {
-        "band_pass" => Spectrum::BandPass {
-            f0: ctx.number("f0")?,
-            f1: ctx.number("f1")?,
-        },
-        _ => Spectrum::PowerLaw {
-            beta: ctx.number("beta")?,
-        },
-    };
-    let amplitudes = match ctx.choice("amplitudes")? {
-        "rayleigh" => Amplitudes::Rayleigh,
-        _ => Amplitudes::Fixed,
-    };
+    let spectrum = spectrum(ctx, "spectrum")?;
+    let amplitudes = amplitudes(ctx, "amplitudes")?;
     let synth = FourierSynth::new(ctx.seed(), spectrum).with_amplitudes(amplitudes);
     let n = ctx.integer("size")? as usize;
     let period = ctx.number("period")?;

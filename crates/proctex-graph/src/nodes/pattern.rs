@@ -17,6 +17,23 @@ const VEC3: K = K::Vector {
     broadcast: false,
 };
 
+choices! {
+    /// The axes, as coordinate indices.
+    AXES, fn axis(ctx) -> usize {
+        "x" => 0,
+        "y" => 1,
+        "z" => 2,
+    }
+}
+
+choices! {
+    /// The stripes' wave shapes.
+    PROFILES, fn profile(ctx) -> StripeProfile {
+        "square" => StripeProfile::Square,
+        "triangle" => StripeProfile::Triangle,
+    }
+}
+
 pub(crate) static CHECKER: NodeSpec = NodeSpec {
     name: "checker",
     family: "patterns",
@@ -53,7 +70,7 @@ pub(crate) static STRIPES: NodeSpec = NodeSpec {
         ParamSpec::number("frequency", 0.0, 1.0e6, 8.0, "stripes per unit length"),
         ParamSpec {
             name: "axis",
-            kind: K::Choice(&["x", "y", "z"]),
+            kind: K::Choice(AXES),
             default: D::Choice("x"),
             doc: "the axis the stripes vary along",
         },
@@ -66,7 +83,7 @@ pub(crate) static STRIPES: NodeSpec = NodeSpec {
         ),
         ParamSpec {
             name: "profile",
-            kind: K::Choice(&["square", "triangle"]),
+            kind: K::Choice(PROFILES),
             default: D::Choice("square"),
             doc: "wave shape",
         },
@@ -74,15 +91,8 @@ pub(crate) static STRIPES: NodeSpec = NodeSpec {
     output: OutputRule::Scalar,
     range: RangeRule::Unit,
     compile: |ctx: &mut NodeCtx<'_, '_>| -> Result<ValReg, GraphError> {
-        let axis = match ctx.choice("axis")? {
-            "y" => 1,
-            "z" => 2,
-            _ => 0,
-        };
-        let profile = match ctx.choice("profile")? {
-            "triangle" => StripeProfile::Triangle,
-            _ => StripeProfile::Square,
-        };
+        let axis = axis(ctx, "axis")?;
+        let profile = profile(ctx, "profile")?;
         ctx.tile_period(ctx.number("frequency")?, 1)?;
         let k = Stripes {
             frequency: ctx.number("frequency")?,

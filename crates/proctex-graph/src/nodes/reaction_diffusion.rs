@@ -17,6 +17,14 @@ use crate::registry::{
 
 const PRESETS: &[&str] = &["spots", "stripes", "labyrinth", "holes", "mitosis"];
 
+choices! {
+    /// The two concentrations.
+    SPECIES, fn species(ctx) -> Species {
+        "v" => Species::V,
+        "u" => Species::U,
+    }
+}
+
 pub(crate) static REACTION_DIFFUSION: NodeSpec = NodeSpec {
     name: "reaction_diffusion",
     family: "sources",
@@ -71,7 +79,7 @@ pub(crate) static REACTION_DIFFUSION: NodeSpec = NodeSpec {
         },
         ParamSpec {
             name: "species",
-            kind: K::Choice(&["v", "u"]),
+            kind: K::Choice(SPECIES),
             default: D::Choice("v"),
             doc: "which concentration to output (v / b draws the pattern)",
         },
@@ -131,10 +139,7 @@ pub(crate) static REACTION_DIFFUSION: NodeSpec = NodeSpec {
             }
         }
         .map_err(|e| fail(ctx, e.to_string()))?;
-        let species = match ctx.choice("species")? {
-            "u" => Species::U,
-            _ => Species::V,
-        };
+        let species = species(ctx, "species")?;
         let field = RdSampler {
             table: Arc::new(table),
             species,
