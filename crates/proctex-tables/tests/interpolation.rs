@@ -4,23 +4,12 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
+mod common;
+use common::random_table;
+
 use proctex_tables::bspline::{borders, prefilter, prefilter_line, CLAMP_BORDER};
 use proctex_tables::sample::sample_raw;
 use proctex_tables::{Interpolation, Table, TableSampler, Wrap, WrapMode};
-
-/// A deterministic pseudo-random table (values in [0, 1)).
-fn random_table(w: usize, h: usize, ch: usize, seed: u64) -> Table {
-    let mut s = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-    let data = (0..w * h * ch)
-        .map(|_| {
-            s = s
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            ((s >> 40) as f32) / (1u64 << 24) as f32
-        })
-        .collect();
-    Table::new(w, h, ch, data).unwrap()
-}
 
 const ALL_WRAPS: [WrapMode; 4] = [
     WrapMode::REPEAT,

@@ -22,6 +22,9 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
+mod common;
+use common::lcg_table;
+
 use proctex_tables::{Interpolation, Table, TableSampler, Wrap, WrapMode};
 
 /// Texels of the extension on each side of the table for the reference B-spline solve.
@@ -31,20 +34,6 @@ const MARGIN: usize = 64;
 /// below `f32` resolution: it differs from the edge value by `3·(2 − √3)^32 < 10⁻¹⁷`).
 const REACH: i64 = 32;
 const VALUE_TOL: f64 = 1e-6;
-
-/// A deterministic pseudo-random table (values in [0, 1)) from a 64-bit LCG.
-fn lcg_table(w: usize, h: usize, ch: usize, seed: u64) -> Table {
-    let mut s = seed;
-    let data = (0..w * h * ch)
-        .map(|_| {
-            s = s
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            ((s >> 40) as f32) / (1u64 << 24) as f32
-        })
-        .collect();
-    Table::new(w, h, ch, data).unwrap()
-}
 
 /// The in-table index of `i` under `wrap`, from the definitions.
 fn extend(i: i64, n: usize, wrap: Wrap) -> usize {

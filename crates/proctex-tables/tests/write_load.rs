@@ -14,21 +14,18 @@ fn ramp(w: usize, h: usize, ch: usize) -> Table {
     .unwrap()
 }
 
+/// `t` written as a PNG of `depth` and `space`, and loaded back with the default options.
+fn png_round_trip(t: &Table, depth: Depth, space: ColorSpace) -> Table {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("t.png");
+    write_image(&path, t.as_raster(), WriteOptions { depth, space }).unwrap();
+    load_table(&path, LoadOptions::default()).unwrap()
+}
+
 #[test]
 fn sixteen_bit_height_png_round_trips() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("height.png");
     let t = ramp(7, 5, 1);
-    write_image(
-        &path,
-        t.as_raster(),
-        WriteOptions {
-            depth: Depth::Sixteen,
-            space: ColorSpace::Linear,
-        },
-    )
-    .unwrap();
-    let back = load_table(&path, LoadOptions::default()).unwrap();
+    let back = png_round_trip(&t, Depth::Sixteen, ColorSpace::Linear);
     assert_eq!((back.width(), back.height(), back.channels()), (7, 5, 1));
     for (a, b) in t.data().iter().zip(back.data()) {
         assert!((a - b).abs() <= 0.5 / 65535.0 + 1e-7, "{a} vs {b}");
@@ -37,19 +34,8 @@ fn sixteen_bit_height_png_round_trips() {
 
 #[test]
 fn eight_bit_srgb_colour_png_round_trips_in_linear() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("colour.png");
     let t = ramp(4, 6, 3);
-    write_image(
-        &path,
-        t.as_raster(),
-        WriteOptions {
-            depth: Depth::Eight,
-            space: ColorSpace::Srgb,
-        },
-    )
-    .unwrap();
-    let back = load_table(&path, LoadOptions::default()).unwrap();
+    let back = png_round_trip(&t, Depth::Eight, ColorSpace::Srgb);
     assert_eq!((back.width(), back.height(), back.channels()), (4, 6, 3));
     for j in 0..6 {
         for i in 0..4 {
