@@ -290,6 +290,25 @@ def test_ome_zarr_pyramid_levels_are_box_means_of_the_render(tmp_path):
         proctex.dask.pyramid(g, (128, 128), (32, 32), levels=0)
 
 
+def test_ome_zarr_store_passes_the_ome_communitys_own_models(tmp_path):
+    """An independent reader: ome-zarr-models (the OME-NGFF 0.5 specification as pydantic
+    models) opens the store as an image, and refuses it once a level is missing."""
+    import zarr
+    from ome_zarr_models.v05.image import Image
+
+    path = tmp_path / "m.ome.zarr"
+    shapes = proctex.dask.to_ome_zarr(proctex.Graph.preset("marble"), path, shape=(96, 160),
+                                      chunks=(32, 32))
+    image = Image.from_zarr(zarr.open_group(str(path), mode="r"))
+    ms = image.attributes.ome.multiscales[0]
+    assert [a.name for a in ms.axes] == ["c", "y", "x"]
+    assert [d.path for d in ms.datasets] == [str(k) for k in range(len(shapes))]
+    # Without level 1 the metadata names an array that is not there: the models refuse it.
+    shutil.rmtree(path / "1")
+    with pytest.raises(ValueError, match="array at 1"):
+        Image.from_zarr(zarr.open_group(str(path), mode="r"))
+
+
 def test_four_cli_shards_fill_one_store_and_verify_reports_a_missing_chunk(tmp_path):
     import zarr
 
