@@ -81,8 +81,10 @@
 //! count, so the result is bit-identical for any of them (tested). The interior of each row
 //! is a plain loop over equal-length slices that the compiler vectorises; the two wrap
 //! columns go through the same per-cell expression separately. On x86-64 the loop is also
-//! compiled for AVX2 and AVX-512F and chosen at run time; FMA is never enabled (and Rust
-//! never contracts `a * b + c` by itself), so every path gives the same bits.
+//! compiled for the AVX2 and AVX-512 levels of [`proctex_fields::dispatch::Level`] and the
+//! level is chosen at run time ([`proctex_fields::dispatch::preferred`], which
+//! `PROCTEX_LEVEL` lowers); Rust never contracts `a * b + c` into a fused operation by
+//! itself, so every level gives the same bits (tested).
 //!
 //! Measured on the project's 2-core machine (512², 100-step runs, release build, with other
 //! jobs sharing the cores): about 1.0–1.1 billion cell updates per CPU-second on each core
