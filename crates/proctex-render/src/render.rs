@@ -590,6 +590,58 @@ mod tests {
         }
     }
 
+    /// On a coarse mesh with vertex normals a faint bump tilts the interpolated shading
+    /// normal, not the facet's: the bump works in the shading frame.
+    #[test]
+    fn bump_on_a_mesh_keeps_the_smooth_shading_normal() {
+        struct Faint;
+        impl SurfaceShader for Faint {
+            fn shade(&self, _: &ShadingContext) -> SurfaceSample {
+                SurfaceSample::new(Vec3::ONE, 1.0, 0.0, 1.0)
+            }
+            fn height(&self) -> Option<&dyn HeightField> {
+                Some(self)
+            }
+        }
+        impl HeightField for Faint {
+            fn height(&self, ctx: &TextureEvalContext) -> f32 {
+                1e-5 * ctx.p[0]
+            }
+        }
+        let torus = Shape::Mesh(Arc::new(crate::mesh::Mesh::torus(0.7, 0.3, 12, 8)));
+        let s = scene_with(torus, Arc::new(Faint));
+        let mut checked = 0;
+        for (x, y) in [
+            (120.0, 100.0),
+            (140.0, 150.0),
+            (90.0, 130.0),
+            (170.0, 120.0),
+        ] {
+            let cr = s.camera.ray(x, y, 256, 256, 1.0);
+            let Some(h) = s.intersect(&cr.ray, f64::INFINITY) else {
+                continue;
+            };
+            let hit = make_hit(&s, &cr, &h);
+            let facet_gap = (hit.n_shading - hit.n_geometric).length();
+            if facet_gap < 1e-2 {
+                continue;
+            }
+            let sample = s.objects[0].material().shade(&hit);
+            let n = bumped_normal(&s, &hit, &sample);
+            assert!(
+                (n - hit.n_shading).length() < 1e-3,
+                "bumped {n:?}, shading {:?}",
+                hit.n_shading
+            );
+            assert!((n - hit.n_geometric).length() > 0.5 * facet_gap);
+            checked += 1;
+        }
+        assert!(
+            checked >= 2,
+            "too few hits where the normals differ: {checked}"
+        );
+    }
+
     #[test]
     fn jitter_is_uniform_and_in_range() {
         let mut sum = 0.0;
