@@ -55,6 +55,16 @@ impl Vec3 {
     pub const fn to_array(self) -> [f64; 3] {
         [self.x, self.y, self.z]
     }
+    /// A vector from the texture layer's `[f32; 3]` (exact).
+    #[must_use]
+    pub fn from_f32(a: [f32; 3]) -> Self {
+        Vec3::new(f64::from(a[0]), f64::from(a[1]), f64::from(a[2]))
+    }
+    /// The components as the texture layer's `[f32; 3]` (rounded to nearest).
+    #[must_use]
+    pub fn to_f32(self) -> [f32; 3] {
+        [self.x as f32, self.y as f32, self.z as f32]
+    }
     /// Dot product `a·b`.
     #[must_use]
     pub fn dot(self, o: Vec3) -> f64 {

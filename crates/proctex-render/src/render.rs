@@ -46,7 +46,7 @@ use proctex_textures::context::TextureEvalContext;
 use crate::camera::CameraRay;
 use crate::math::{Ray, Transform, Vec3};
 use crate::scene::{Light, Scene, SceneHit};
-use crate::shading::{to_f32, ShadingContext, SurfaceSample};
+use crate::shading::{ShadingContext, SurfaceSample};
 
 /// Tile edge in pixels (the unit of parallel work and of progress reports).
 pub const TILE: usize = 16;
@@ -235,17 +235,17 @@ pub(crate) fn make_hit(scene: &Scene, cr: &CameraRay, h: &SceneHit) -> ShadingCo
     let (dudy, dvdy) = solve_uv(dpdu, dpdv, dpdy);
     ShadingContext {
         texture: TextureEvalContext {
-            p: to_f32(l.p),
-            dpdx: to_f32(tr.inv_vector(dpdx)),
-            dpdy: to_f32(tr.inv_vector(dpdy)),
-            n: to_f32(tr.inv_vector(ns)),
+            p: l.p.to_f32(),
+            dpdx: tr.inv_vector(dpdx).to_f32(),
+            dpdy: tr.inv_vector(dpdy).to_f32(),
+            n: tr.inv_vector(ns).to_f32(),
             uv: [l.uv[0] as f32, l.uv[1] as f32],
             dudx: dudx as f32,
             dudy: dudy as f32,
             dvdx: dvdx as f32,
             dvdy: dvdy as f32,
-            dpdu: to_f32(l.dpdu),
-            dpdv: to_f32(l.dpdv),
+            dpdu: l.dpdu.to_f32(),
+            dpdv: l.dpdv.to_f32(),
             dndu: [0.0; 3],
             dndv: [0.0; 3],
             time: 0.0,
@@ -274,8 +274,7 @@ struct WorldHeight<'a> {
 impl HeightField for WorldHeight<'_> {
     fn height(&self, w: &TextureEvalContext) -> f32 {
         let mut c = *self.object;
-        let p = Vec3::new(f64::from(w.p[0]), f64::from(w.p[1]), f64::from(w.p[2]));
-        c.p = to_f32(self.transform.inv_point(p));
+        c.p = self.transform.inv_point(Vec3::from_f32(w.p)).to_f32();
         c.uv = w.uv;
         self.field.height(&c)
     }
@@ -303,12 +302,12 @@ pub(crate) fn bumped_normal(scene: &Scene, ctx: &ShadingContext, s: &SurfaceSamp
     // normal, so that on a mesh with vertex normals the bumped normal stays smooth.
     let along = |d: Vec3| d - n * d.dot(n);
     let world = TextureEvalContext {
-        p: to_f32(ctx.p_world),
-        n: to_f32(n),
-        dpdu: to_f32(along(ctx.dpdu)),
-        dpdv: to_f32(along(ctx.dpdv)),
-        dpdx: to_f32(ctx.dpdx),
-        dpdy: to_f32(ctx.dpdy),
+        p: ctx.p_world.to_f32(),
+        n: n.to_f32(),
+        dpdu: along(ctx.dpdu).to_f32(),
+        dpdv: along(ctx.dpdv).to_f32(),
+        dpdx: ctx.dpdx.to_f32(),
+        dpdy: ctx.dpdy.to_f32(),
         ..*t
     };
     let height = WorldHeight {
@@ -321,7 +320,7 @@ pub(crate) fn bumped_normal(scene: &Scene, ctx: &ShadingContext, s: &SurfaceSamp
         // The tangents are not tilted: the normal is the shading normal, bit for bit.
         return n;
     }
-    let m = Vec3::new(f64::from(b.n[0]), f64::from(b.n[1]), f64::from(b.n[2])).normalize();
+    let m = Vec3::from_f32(b.n).normalize();
     if m.is_finite() && m.dot(m) > 0.0 {
         m
     } else {

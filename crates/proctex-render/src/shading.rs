@@ -94,20 +94,13 @@ pub struct ShadingContext {
     pub object: usize,
 }
 
-/// A world vector as the texture layer's `[f32; 3]`.
-#[must_use]
-#[inline]
-pub fn to_f32(v: Vec3) -> [f32; 3] {
-    [v.x as f32, v.y as f32, v.z as f32]
-}
-
 impl ShadingContext {
     /// A context at world point `p` (also the object point) with normal `n` and no
     /// footprint — for tests and for evaluating a shader outside the renderer.
     #[must_use]
     pub fn at_point(p: Vec3, n: Vec3) -> Self {
         ShadingContext {
-            texture: TextureEvalContext::at_point(to_f32(p), to_f32(n)),
+            texture: TextureEvalContext::at_point(p.to_f32(), n.to_f32()),
             p_world: p,
             n_geometric: n,
             n_shading: n,
