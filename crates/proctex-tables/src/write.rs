@@ -420,24 +420,33 @@ pub fn write_exr(path: &Path, r: RasterRef<'_>) -> Result<(), WriteError> {
     file.commit()
 }
 
-/// Encodes `r` as a 32-bit float OpenEXR image on `w` (the bytes [`write_exr`] writes).
+/// Encodes `r` as a 32-bit float OpenEXR image on `w` (the bytes [`write_exr`] writes):
+/// RLE-compressed 64² tiles in increasing order. The tiles are compressed in parallel; the
+/// declared order makes the encoder write them sorted, so the bytes do not depend on which
+/// tile finishes first (with the format's "unspecified" order they would).
 pub fn encode_exr<W: Write + std::io::Seek>(w: &mut W, r: RasterRef<'_>) -> Result<(), String> {
     use exr::prelude::*;
     check(&r).map_err(|e| e.to_string())?;
+    let encoding = Encoding {
+        line_order: LineOrder::Increasing,
+        ..Encoding::FAST_LOSSLESS
+    };
     let (width, c, d) = (r.width, r.channels, r.data);
     let at = move |p: Vec2<usize>, k: usize| d[(p.1 * width + p.0) * c + k];
     let size = (r.width, r.height);
     let result = match c {
-        1 => Image::from_channels(
+        1 => Image::from_encoded_channels(
             size,
+            encoding,
             SpecificChannels::build()
                 .with_channel("Y")
                 .with_pixel_fn(move |p| (at(p, 0),)),
         )
         .write()
         .to_buffered(&mut *w),
-        2 => Image::from_channels(
+        2 => Image::from_encoded_channels(
             size,
+            encoding,
             SpecificChannels::build()
                 .with_channel("Y")
                 .with_channel("A")
@@ -445,14 +454,16 @@ pub fn encode_exr<W: Write + std::io::Seek>(w: &mut W, r: RasterRef<'_>) -> Resu
         )
         .write()
         .to_buffered(&mut *w),
-        3 => Image::from_channels(
+        3 => Image::from_encoded_channels(
             size,
+            encoding,
             SpecificChannels::rgb(move |p: Vec2<usize>| (at(p, 0), at(p, 1), at(p, 2))),
         )
         .write()
         .to_buffered(&mut *w),
-        _ => Image::from_channels(
+        _ => Image::from_encoded_channels(
             size,
+            encoding,
             SpecificChannels::rgba(move |p: Vec2<usize>| (at(p, 0), at(p, 1), at(p, 2), at(p, 3))),
         )
         .write()

@@ -108,3 +108,30 @@ fn grey_exr_written_by_the_writer_loads_back_exactly() {
         }
     }
 }
+
+/// The encoder compresses tiles in parallel; the file must not depend on which finishes
+/// first: it declares increasing order (so the encoder sorts the tiles) and a 512² image
+/// (64 tiles) encodes to the same bytes every time.
+#[test]
+fn exr_bytes_do_not_depend_on_tile_completion_order() {
+    use proctex_tables::write::encode_exr;
+    use std::io::Cursor;
+    let t = Table::from_texels(512, 512, 1, |i, j, o| {
+        o[0] = (((i * 2654435761usize) ^ (j * 40503)) % 1000) as f32 / 999.0;
+    })
+    .unwrap();
+    let encode = || {
+        let mut c = Cursor::new(Vec::new());
+        encode_exr(&mut c, t.as_raster()).unwrap();
+        c.into_inner()
+    };
+    let first = encode();
+    let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(&first), false).unwrap();
+    assert_eq!(
+        meta.headers[0].line_order,
+        exr::meta::attribute::LineOrder::Increasing
+    );
+    for run in 0..8 {
+        assert!(encode() == first, "encoding {run} differs from the first");
+    }
+}
