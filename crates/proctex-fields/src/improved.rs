@@ -89,6 +89,7 @@ use crate::fade::Fade;
 use crate::field::{Kernel, KernelVisitor};
 use crate::gradient::GradientKernel;
 use crate::hash::{multiplicative, SplitMix};
+use crate::hypercube;
 use crate::lane::{Real, Uint};
 use crate::tiling::Period;
 use crate::white::shuffled;
@@ -151,27 +152,6 @@ const fn grad3() -> [[f32; 16]; 3] {
     g
 }
 
-/// The 32 4D gradients: component `h >> 3` is zero, the other three are `±1` with signs
-/// from bits 0, 1, 2 of `h`.
-const fn grad4() -> [[f32; 32]; 4] {
-    let mut g = [[0.0; 32]; 4];
-    let mut h = 0;
-    while h < 32 {
-        let zero = h >> 3;
-        let mut bit = 0;
-        let mut a = 0;
-        while a < 4 {
-            if a != zero {
-                g[a][h] = if (h >> bit) & 1 == 0 { 1.0 } else { -1.0 };
-                bit += 1;
-            }
-            a += 1;
-        }
-        h += 1;
-    }
-    g
-}
-
 const GRAD3: [[f32; 16]; 3] = grad3();
 /// 1D gradients `±(1 + (h & 7))/8`, sign from bit 3.
 const GRAD1: [f32; 16] = {
@@ -184,7 +164,6 @@ const GRAD1: [f32; 16] = {
     }
     g
 };
-const GRAD4: [[f32; 32]; 4] = grad4();
 
 /// `g(h)·o` for the 16 reference gradients ([`grad3`]) without a table: the first term is
 /// `o₀` for `h < 8`, else `o₁`; the second `o₁` for `h < 4`, `o₀` for `h ∈ {12, 14}`, else
@@ -493,20 +472,20 @@ impl ImprovedPerlin {
                 if GRAD {
                     axes!(a < D, grad[corner][a] = R::lookup16(&GRAD3[a], h));
                 }
+            } else if D == 4 {
+                // The hypercube set by selects (a 32-entry table read is a gather at every
+                // level); `& 31` as the table read masked.
+                let j = h & R::U::splat(31);
+                val[corner] = hypercube::grad_dot4(j, [o[0], o[1], o[2], o[D - 1]]);
+                if GRAD {
+                    axes!(a < D, grad[corner][a] = hypercube::grad4_component(j, a));
+                }
             } else {
-                let mut v = R::zero();
-                axes!(a < D, {
-                    let g = match D {
-                        1 => R::lookup16(&GRAD1, h),
-                        4 => R::gather(&GRAD4[a], h),
-                        _ => R::lookup16(&GRAD3[a], h),
-                    };
-                    v = v + g * o[a];
-                    if GRAD {
-                        grad[corner][a] = g;
-                    }
-                });
-                val[corner] = v;
+                let g = R::lookup16(&GRAD1, h);
+                val[corner] = R::zero() + g * o[0];
+                if GRAD {
+                    grad[corner][0] = g;
+                }
             }
         }
         // Nested lerps, x first (the reference order).

@@ -46,6 +46,7 @@ pub mod field;
 pub mod fractal;
 pub mod gradient;
 pub mod hash;
+mod hypercube;
 pub mod improved;
 pub mod lane;
 pub mod pattern;

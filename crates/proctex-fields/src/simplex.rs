@@ -15,7 +15,8 @@
 //! `r² = 1/2` keeps every vertex's support inside the simplices that share it, so the noise
 //! is C2-continuous everywhere (the 0.6 used by some implementations leaves small jumps).
 //! Gradients: 2D the 8 directions `(±1, ±1), (±1, 0), (0, ±1)`; 3D the 12 cube edges
-//! `(±1, ±1, 0)…`; 4D the 32 vectors with one zero and three `±1` components. Source:
+//! `(±1, ±1, 0)…`; 4D the 32 vectors with one zero and three `±1` components (the
+//! hypercube's edge midpoints). Source:
 //! K. Perlin, "Noise hardware", SIGGRAPH 2001 course notes; the skew constants and the
 //! vertex ranking as described by S. Gustavson, "Simplex noise demystified" (2005).
 //!
@@ -97,6 +98,7 @@
 use crate::field::{Kernel, KernelVisitor};
 use crate::gradient::GradientKernel;
 use crate::hash::{lattice, CellKeys};
+use crate::hypercube;
 use crate::lane::{Real, Uint};
 use crate::tiling::TilingError;
 
@@ -176,25 +178,96 @@ const GRAD3: [[f32; 16]; 3] = [
     ],
 ];
 
-/// 4D gradients: component `h >> 3` is zero, the others `±1` from bits 0–2.
-const fn grad4() -> [[f32; 32]; 4] {
-    let mut g = [[0.0; 32]; 4];
-    let mut h = 0;
-    while h < 32 {
-        let mut bit = 0;
-        let mut a = 0;
-        while a < 4 {
-            if a != h >> 3 {
-                g[a][h] = if (h >> bit) & 1 == 0 { 1.0 } else { -1.0 };
-                bit += 1;
-            }
-            a += 1;
-        }
-        h += 1;
-    }
-    g
+/// The index `i ∈ 0..12` of a 3D corner's gradient in [`GRAD3`]: a multiply-shift
+/// reduction of hash bits 16–31.
+#[inline(always)]
+fn grad3_index<U: Uint>(h: U) -> U {
+    ((h >> 16).wmul(U::splat(12))) >> 16
 }
-const GRAD4: [[f32; 32]; 4] = grad4();
+
+/// `GRAD3[·][i] · d` without forming the gradient, for `i = grad3_index(h)`: the 12 cube
+/// edges are `(±1, ±1, 0)` for `i < 4`, `(±1, 0, ±1)` for `4 ≤ i < 8`, `(0, ±1, ±1)` for
+/// `8 ≤ i < 12`, bit 0 of `i` signing the first non-zero component and bit 1 the second.
+/// So the first term is `d₀` for `i < 8` (bit 3 clear), else `d₁`; the second `d₁` for
+/// `i < 4` (bits 2 and 3 clear), else `d₂`.
+///
+/// Summed as `(0 + first) + second`, the same bits as the component form
+/// `((0 + g₀d₀) + g₁d₁) + g₂d₂` with `gₐ ∈ {0, ±1}` and finite `d` (as for [`grad_dot2`]: a
+/// partial sum that starts from `+0` is never `−0`, so a `±0` product changes nothing, and
+/// `±1·dₐ` is `±dₐ` exactly). Selects instead of three table reads: below the AVX-512
+/// level a 16-entry table read is a gather, and LLVM splits each 8-lane gather into eight
+/// scalar loads and inserts.
+#[inline(always)]
+fn grad_dot3<R: Real>(i: R::U, d: [R; 3]) -> R {
+    let zero = R::U::splat(0);
+    let first = R::select((i & R::U::splat(8)).eq(zero), d[0], d[1]);
+    let second = R::select((i & R::U::splat(12)).eq(zero), d[1], d[2]);
+    let first = R::select((i & R::U::splat(1)).eq(zero), first, -first);
+    let second = R::select((i & R::U::splat(2)).eq(zero), second, -second);
+    (R::zero() + first) + second
+}
+
+/// `GRAD3[a][i]` by selects ([`grad_dot3`] names the layout): `±1` by bit 0 on the first
+/// non-zero component, by bit 1 on the second, 0 on the third.
+#[inline(always)]
+fn grad3_component<R: Real>(i: R::U, a: usize) -> R {
+    let zero = R::U::splat(0);
+    let low = (i & R::U::splat(12)).eq(zero); // i < 4
+    let high = (i & R::U::splat(8)).eq(R::U::splat(8)); // i ≥ 8
+    let s0 = unit_sign::<R>(i, 1);
+    let s1 = unit_sign::<R>(i, 2);
+    match a {
+        0 => R::select(high, R::zero(), s0),
+        1 => R::select(low, s1, R::select(high, s0, R::zero())),
+        _ => R::select(low, R::zero(), s1),
+    }
+}
+
+/// The steps of the `D + 1` simplex corners: `steps[k][a]` is set when corner `k` lies one
+/// cell up along axis `a`, that is when `x0[a]` ranks among the `D − k` largest components
+/// (ties to the later axis; Gustavson's ranking). With `wins` the comparisons that axis `a`
+/// wins against each other axis, that is "at least `D − k` of the `D − 1` wins": none for
+/// corner 0, every axis for corner `D`, all wins for corner 1, any win for corner `D − 1`,
+/// and for 4D's middle corner two of three. Mask logic on the `D(D − 1)/2` comparisons;
+/// the constant rows fold away.
+#[inline(always)]
+fn corner_steps<R: Real, const D: usize>(x0: &[R; D]) -> [[R::M; D]; 5] {
+    let never = R::zero().lt(R::zero());
+    let always = R::zero().le(R::zero());
+    // less[a][b] (b > a): x0[b] < x0[a], a win of a over b; its complement is b's win.
+    let mut less = [[never; D]; D];
+    axes!(a < D, {
+        axes!(b < D, {
+            if b > a {
+                less[a][b] = x0[b].lt(x0[a]);
+            }
+        });
+    });
+    let mut steps = [[never; D]; 5];
+    axes!(a < D, {
+        let mut wins = [never; 3];
+        let mut n = 0;
+        axes!(b < D, {
+            if b != a {
+                wins[n] = if b > a { less[a][b] } else { !less[b][a] };
+                n += 1;
+            }
+        });
+        let all = wins[..n].iter().fold(always, |m, &w| m & w);
+        let any = wins[..n].iter().fold(never, |m, &w| m | w);
+        written_out!(k < D + 1, [0 1 2 3 4], {
+            steps[k][a] = match D - k {
+                0 => always,
+                need if need == n => all,
+                need if need > n => never,
+                1 => any,
+                // 4D, corner 2: two wins of three.
+                _ => (wins[0] & wins[1]) | (wins[2] & (wins[0] | wins[1])),
+            };
+        });
+    });
+    steps
+}
 
 /// Simplex noise in 2 to 4 dimensions. See the [module documentation](self).
 #[derive(Clone, Copy, Debug)]
@@ -364,12 +437,16 @@ impl Simplex {
                 }
             }
             3 => {
-                // Multiply-shift reduction of 16 hash bits to 0..12.
-                let i = ((h >> 16).wmul(R::U::splat(12))) >> 16;
-                // One `vpermps` at the AVX-512 level, a gather elsewhere (`Real::lookup16`).
-                R::lookup16(&GRAD3[a], i)
+                let i = grad3_index(h);
+                // One `vpermps` at the AVX-512 level; selects elsewhere, where a table
+                // read is a gather.
+                if R::TABLE16 {
+                    R::lookup16(&GRAD3[a], i)
+                } else {
+                    grad3_component::<R>(i, a)
+                }
             }
-            _ => R::gather(&GRAD4[a], h >> 27),
+            _ => hypercube::grad4_component::<R>(h >> 27, a),
         }
     }
 
@@ -405,17 +482,7 @@ impl Simplex {
             // NaN, ±∞ and huge coordinates finite.
             x0[a] = (p[a] - (fl[a] - t)).clamp(-1.0, 1.0);
         });
-        // Rank of each component among the others (ties to the later axis).
-        let mut rank = [R::zero(); D];
-        axes!(a < D, {
-            axes!(b < D, {
-                if b > a {
-                    let m = x0[b].lt(x0[a]);
-                    rank[a] = rank[a] + R::select(m, R::one(), R::zero());
-                    rank[b] = rank[b] + R::select(m, R::zero(), R::one());
-                }
-            });
-        });
+        let steps = corner_steps::<R, D>(&x0);
         let mut value = R::zero();
         let mut grad = [R::zero(); D];
         let keys = CellKeys::new(self.seed, cell);
@@ -425,10 +492,9 @@ impl Simplex {
         written_out!(k < D + 1, [0 1 2 3 4], {
             let mut c = cell;
             let mut d = [R::zero(); D];
-            let mut step = [R::lt(R::zero(), R::zero()); D];
+            let step = steps[k];
             let kg = R::splat(k as f32 * gs);
             axes!(a < D, {
-                step[a] = R::splat((D - k) as f32).le(rank[a]);
                 c[a] = R::U::select(step[a], cell[a].wadd(R::U::splat(1)), cell[a]);
                 d[a] = x0[a] - R::select(step[a], R::one(), R::zero()) + kg;
             });
@@ -444,14 +510,21 @@ impl Simplex {
             };
             let mut dot = R::zero();
             let mut g = [R::zero(); D];
-            if D == 2 {
-                dot = grad_dot2(h, [d[0], d[1]]);
+            // The dot product without the gradient where selects beat table reads
+            // (2D and 4D always, 3D below the AVX-512 level); the same bits as the sum
+            // below.
+            let selected = D != 3 || !R::TABLE16;
+            match D {
+                2 => dot = grad_dot2(h, [d[0], d[1]]),
+                3 if selected => dot = grad_dot3(grad3_index(h), [d[0], d[1], d[D - 1]]),
+                4 => dot = hypercube::grad_dot4(h >> 27, [d[0], d[1], d[2], d[D - 1]]),
+                _ => {}
             }
             axes!(a < D, {
-                if GRAD || D != 2 {
+                if GRAD || !selected {
                     g[a] = Self::grad::<R, D>(h, a);
                 }
-                if D != 2 {
+                if !selected {
                     dot = dot + g[a] * d[a];
                 }
             });
@@ -579,6 +652,78 @@ mod tests {
                         reference.to_bits(),
                         "index {i}, d = ({d0}, {d1})"
                     );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn selected_3d_gradients_and_dot_equal_the_table() {
+        let ds = [0.0f32, -0.0, 0.25, -0.375, 1.0, -1.0, 1e-30, -0.7];
+        for i in 0..12u32 {
+            let g = [
+                GRAD3[0][i as usize],
+                GRAD3[1][i as usize],
+                GRAD3[2][i as usize],
+            ];
+            for a in 0..3 {
+                assert_eq!(
+                    grad3_component::<f32>(i, a).to_bits(),
+                    g[a].to_bits(),
+                    "index {i}, axis {a}"
+                );
+            }
+            for &d0 in &ds {
+                for &d1 in &ds {
+                    for &d2 in &ds {
+                        let reference = ((0.0 + g[0] * d0) + g[1] * d1) + g[2] * d2;
+                        assert_eq!(
+                            grad_dot3::<f32>(i, [d0, d1, d2]).to_bits(),
+                            reference.to_bits(),
+                            "index {i}, d = ({d0}, {d1}, {d2})"
+                        );
+                    }
+                }
+            }
+        }
+        // Every hash reaches an index below 12.
+        assert_eq!(grad3_index(u32::MAX), 11);
+    }
+
+    /// The steps by rank, as counted: `rank[a]` = the number of axes `a` beats.
+    fn steps_by_rank<const D: usize>(x0: [f32; D]) -> Vec<[bool; D]> {
+        let mut rank = [0usize; D];
+        for a in 0..D {
+            for b in a + 1..D {
+                if x0[b] < x0[a] {
+                    rank[a] += 1;
+                } else {
+                    rank[b] += 1;
+                }
+            }
+        }
+        (0..=D).map(|k| rank.map(|r| r >= D - k)).collect()
+    }
+
+    fn check_steps<const D: usize>(x0: [f32; D]) {
+        let steps = corner_steps::<f32, D>(&x0);
+        for (k, want) in steps_by_rank(x0).into_iter().enumerate() {
+            assert_eq!(steps[k], want, "corner {k} of {x0:?}");
+        }
+    }
+
+    #[test]
+    fn corner_steps_follow_the_ranking() {
+        // Every ordering of distinct values and every pattern of ties.
+        let values = [0.0f32, 0.25, 0.5, 0.75];
+        for a in values {
+            for b in values {
+                check_steps([a, b]);
+                for c in values {
+                    check_steps([a, b, c]);
+                    for d in values {
+                        check_steps([a, b, c, d]);
+                    }
                 }
             }
         }
