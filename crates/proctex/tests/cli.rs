@@ -129,25 +129,32 @@ fn shown_preset_piped_to_render_gives_the_same_bytes() {
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
 }
 
+/// The file's bytes, not only its pixels: the EXR writer compresses its 64² tiles in
+/// parallel (20 tiles here) and must still write them in one order.
 #[test]
 fn thread_count_does_not_change_the_bytes() {
     let dir = tempfile::tempdir().unwrap();
-    let a = dir.path().join("a.png");
-    let b = dir.path().join("b.png");
-    for (path, threads) in [(&a, "1"), (&b, "2")] {
-        let o = proctex(&[
-            "render",
-            "marble",
-            "-o",
-            path.to_str().unwrap(),
-            "--size",
-            "96x80",
-            "--threads",
-            threads,
-        ]);
-        assert!(o.status.success());
+    for ext in ["png", "exr"] {
+        let a = dir.path().join(format!("a.{ext}"));
+        let b = dir.path().join(format!("b.{ext}"));
+        for (path, threads) in [(&a, "1"), (&b, "2")] {
+            let o = proctex(&[
+                "render",
+                "marble",
+                "-o",
+                path.to_str().unwrap(),
+                "--size",
+                "320x256",
+                "--threads",
+                threads,
+            ]);
+            assert!(o.status.success(), "{}", stderr(&o));
+        }
+        assert!(
+            std::fs::read(&a).unwrap() == std::fs::read(&b).unwrap(),
+            "{ext}: one and two threads wrote different bytes"
+        );
     }
-    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
 }
 
 #[test]
