@@ -3,9 +3,10 @@
 //!
 //! # Formula
 //! Gradient `j ∈ 0..32` has its zero on axis `z = j >> 3`; the other three components, in
-//! axis order, are `±1` with the signs from bits 0, 1, 2 of `j` (set = `−1`). The set of
-//! K. Perlin's 4D improved noise and of S. Gustavson's 4D simplex noise ("Simplex noise
-//! demystified", 2005), with `|g|² = 3` for every `j`.
+//! axis order, are `±1` with the signs from bits 0, 1, 2 of `j` (set = `−1`); `|g|² = 3`
+//! for every `j`. The 4D extension of Perlin's cube-edge set (K. Perlin, "Improving
+//! noise", SIGGRAPH 2002), as tabulated for 4D simplex noise by S. Gustavson, "Simplex
+//! noise demystified" (2005); proctex's 4D simplex and 4D improved Perlin noise use it.
 //!
 //! The kernels read it by selects, not from a table: a 32-entry table read is a gather at
 //! every level, and LLVM splits each gather into one scalar load and insert per lane.
