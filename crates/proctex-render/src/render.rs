@@ -514,6 +514,22 @@ mod tests {
     use crate::shading::{Phong, SurfaceShader};
     use crate::shape::Shape;
 
+    /// A white matte surface with the height `B = slope·x` (object space).
+    struct Ramp(f32);
+    impl SurfaceShader for Ramp {
+        fn shade(&self, _: &ShadingContext) -> SurfaceSample {
+            SurfaceSample::new(Vec3::ONE, 1.0, 0.0, 1.0)
+        }
+        fn height(&self) -> Option<&dyn HeightField> {
+            Some(self)
+        }
+    }
+    impl HeightField for Ramp {
+        fn height(&self, ctx: &TextureEvalContext) -> f32 {
+            self.0 * ctx.p[0]
+        }
+    }
+
     fn scene_with(shape: Shape, m: Arc<dyn SurfaceShader>) -> Scene {
         let cam = Camera::look_at(
             Vec3::new(0.3, 2.0, 3.0),
@@ -560,20 +576,6 @@ mod tests {
     /// a plane scaled by 4 the height stays in world units: `B = a·x_world = 4a·x_object`.
     #[test]
     fn bump_of_a_ramp_is_the_analytic_normal() {
-        struct Ramp(f32);
-        impl SurfaceShader for Ramp {
-            fn shade(&self, _: &ShadingContext) -> SurfaceSample {
-                SurfaceSample::new(Vec3::ONE, 1.0, 0.0, 1.0)
-            }
-            fn height(&self) -> Option<&dyn HeightField> {
-                Some(self)
-            }
-        }
-        impl HeightField for Ramp {
-            fn height(&self, ctx: &TextureEvalContext) -> f32 {
-                self.0 * ctx.p[0]
-            }
-        }
         let a = 0.7;
         let expect = Vec3::new(-a, 1.0, 0.0).normalize();
         for (scale, slope) in [(1.0, a), (4.0, 4.0 * a)] {
@@ -593,22 +595,8 @@ mod tests {
     /// normal, not the facet's: the bump works in the shading frame.
     #[test]
     fn bump_on_a_mesh_keeps_the_smooth_shading_normal() {
-        struct Faint;
-        impl SurfaceShader for Faint {
-            fn shade(&self, _: &ShadingContext) -> SurfaceSample {
-                SurfaceSample::new(Vec3::ONE, 1.0, 0.0, 1.0)
-            }
-            fn height(&self) -> Option<&dyn HeightField> {
-                Some(self)
-            }
-        }
-        impl HeightField for Faint {
-            fn height(&self, ctx: &TextureEvalContext) -> f32 {
-                1e-5 * ctx.p[0]
-            }
-        }
         let torus = Shape::Mesh(Arc::new(crate::mesh::Mesh::torus(0.7, 0.3, 12, 8)));
-        let s = scene_with(torus, Arc::new(Faint));
+        let s = scene_with(torus, Arc::new(Ramp(1e-5)));
         let mut checked = 0;
         for (x, y) in [
             (120.0, 100.0),
