@@ -35,12 +35,6 @@ const GRAD4: [[f32; 32]; 4] = {
     g
 };
 
-/// `±x` by bit `bit` of `j`: `x` where it is clear, `−x` where set (negation is exact).
-#[inline(always)]
-fn signed<R: Real>(j: R::U, bit: u32, x: R) -> R {
-    R::select((j & R::U::splat(1 << bit)).eq(R::U::splat(0)), x, -x)
-}
-
 /// The masks `z = 0`, `z ≤ 1` and `z = 3` of the zero axis `z = j >> 3` (`j < 32`).
 #[inline(always)]
 fn zero_axis<U: Uint>(j: U) -> [U::M; 3] {
@@ -60,18 +54,18 @@ pub(crate) fn grad4_component<R: Real>(j: R::U, a: usize) -> R {
     let [z0, z01, z3] = zero_axis(j);
     let one = R::one();
     match a {
-        0 => R::select(z0, R::zero(), signed(j, 0, one)),
+        0 => R::select(z0, R::zero(), one.negated_where(j, 1)),
         1 => R::select(
             z0,
-            signed(j, 0, one),
-            R::select(z01, R::zero(), signed(j, 1, one)),
+            one.negated_where(j, 1),
+            R::select(z01, R::zero(), one.negated_where(j, 2)),
         ),
         2 => R::select(
             z01,
-            signed(j, 1, one),
-            R::select(z3, signed(j, 2, one), R::zero()),
+            one.negated_where(j, 2),
+            R::select(z3, one.negated_where(j, 4), R::zero()),
         ),
-        _ => R::select(z3, R::zero(), signed(j, 2, one)),
+        _ => R::select(z3, R::zero(), one.negated_where(j, 4)),
     }
 }
 
@@ -87,9 +81,9 @@ pub(crate) fn grad4_component<R: Real>(j: R::U, a: usize) -> R {
 #[must_use]
 pub(crate) fn grad_dot4<R: Real>(j: R::U, d: [R; 4]) -> R {
     let [z0, z01, z3] = zero_axis(j);
-    let t0 = signed(j, 0, R::select(z0, d[1], d[0]));
-    let t1 = signed(j, 1, R::select(z01, d[2], d[1]));
-    let t2 = signed(j, 2, R::select(z3, d[2], d[3]));
+    let t0 = R::select(z0, d[1], d[0]).negated_where(j, 1);
+    let t1 = R::select(z01, d[2], d[1]).negated_where(j, 2);
+    let t2 = R::select(z3, d[2], d[3]).negated_where(j, 4);
     ((R::zero() + t0) + t1) + t2
 }
 

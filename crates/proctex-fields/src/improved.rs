@@ -197,8 +197,8 @@ fn grad_dot<R: Real, const D: usize>(h: R::U, o: [R; D]) -> R {
     // hash `h = k·K >> 28` LLVM rewrites `(k·K >> 28) << 31` as a multiply by `K << 3`
     // (two more 512-bit multiplies per corner). Negation flips the sign bit, so the bits
     // are the same.
-    let first = R::select((h & R::U::splat(1)).eq(zero), first, -first);
-    let second = R::select((h & R::U::splat(2)).eq(zero), second, -second);
+    let first = first.negated_where(h, 1);
+    let second = second.negated_where(h, 2);
     (R::zero() + first) + second
 }
 

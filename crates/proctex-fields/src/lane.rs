@@ -123,6 +123,17 @@ pub trait Real:
     fn clamp(self, lo: f32, hi: f32) -> Self {
         self.max(Self::splat(lo)).min(Self::splat(hi))
     }
+    /// `self` where `bits & mask` is 0, `−self` elsewhere: a sign taken from hash bits by a
+    /// select, the form the gradient kernels use (negation is exact; shifting a bit of a
+    /// multiplied hash into the sign bit would make LLVM add a multiply).
+    #[inline(always)]
+    fn negated_where(self, bits: Self::U, mask: u32) -> Self {
+        Self::select(
+            (bits & Self::U::splat(mask)).eq(Self::U::splat(0)),
+            self,
+            -self,
+        )
+    }
 
     // -- For the cellular / sparse-convolution noises. --
     /// `self` raised to the power `e`, lane by lane through `libm::powf`: a pure-Rust,

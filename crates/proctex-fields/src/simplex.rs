@@ -130,16 +130,6 @@ const GRAD2: [[f32; 8]; 2] = [
     [1.0, 1.0, -1.0, -1.0, 0.0, 0.0, 1.0, -1.0],
 ];
 
-/// `+1` where `i & bit` is 0, else `−1`.
-#[inline(always)]
-fn unit_sign<R: Real>(i: R::U, bit: u32) -> R {
-    R::select(
-        (i & R::U::splat(bit)).eq(R::U::splat(0)),
-        R::one(),
-        -R::one(),
-    )
-}
-
 /// `GRAD2[·][h >> 29] · d` without forming the gradient: the first term is `d₀` for
 /// `i = h >> 29 < 6`, else `d₁`, signed by bit 0 of `i`; the second is `d₁` for `i < 4`,
 /// else `+0`, signed by bit 1. The sign flips are float selects on bits 29 and 30 of `h`,
@@ -159,9 +149,8 @@ fn grad_dot2<R: Real>(h: R::U, d: [R; 2]) -> R {
     let top2 = R::U::splat(0xc000_0000);
     let first = R::select((h & top2).eq(top2), d[1], d[0]);
     let second = R::select((h & sign).eq(R::U::splat(0)), d[1], R::zero());
-    let zero = R::U::splat(0);
-    let first = R::select((h & R::U::splat(1 << 29)).eq(zero), first, -first);
-    let second = R::select((h & R::U::splat(1 << 30)).eq(zero), second, -second);
+    let first = first.negated_where(h, 1 << 29);
+    let second = second.negated_where(h, 1 << 30);
     (R::zero() + first) + second
 }
 
@@ -202,8 +191,8 @@ fn grad_dot3<R: Real>(i: R::U, d: [R; 3]) -> R {
     let zero = R::U::splat(0);
     let first = R::select((i & R::U::splat(8)).eq(zero), d[0], d[1]);
     let second = R::select((i & R::U::splat(12)).eq(zero), d[1], d[2]);
-    let first = R::select((i & R::U::splat(1)).eq(zero), first, -first);
-    let second = R::select((i & R::U::splat(2)).eq(zero), second, -second);
+    let first = first.negated_where(i, 1);
+    let second = second.negated_where(i, 2);
     (R::zero() + first) + second
 }
 
@@ -214,8 +203,8 @@ fn grad3_component<R: Real>(i: R::U, a: usize) -> R {
     let zero = R::U::splat(0);
     let low = (i & R::U::splat(12)).eq(zero); // i < 4
     let high = (i & R::U::splat(8)).eq(R::U::splat(8)); // i ≥ 8
-    let s0 = unit_sign::<R>(i, 1);
-    let s1 = unit_sign::<R>(i, 2);
+    let s0 = R::one().negated_where(i, 1);
+    let s1 = R::one().negated_where(i, 2);
     match a {
         0 => R::select(high, R::zero(), s0),
         1 => R::select(low, s1, R::select(high, s0, R::zero())),
@@ -426,13 +415,13 @@ impl Simplex {
                 let i = h >> 29;
                 let six = (i & R::U::splat(6)).eq(R::U::splat(6));
                 if a == 0 {
-                    R::select(six, R::zero(), unit_sign::<R>(i, 1))
+                    R::select(six, R::zero(), R::one().negated_where(i, 1))
                 } else {
                     let low = (i & R::U::splat(4)).eq(R::U::splat(0));
                     R::select(
                         low,
-                        unit_sign::<R>(i, 2),
-                        R::select(six, unit_sign::<R>(i, 1), R::zero()),
+                        R::one().negated_where(i, 2),
+                        R::select(six, R::one().negated_where(i, 1), R::zero()),
                     )
                 }
             }
