@@ -28,3 +28,7 @@ peak "render marble 4096x4096 EXR (192 MiB of f32 RGB)" \
     render marble -o "$dir/m.exr" --size 4096x4096
 peak "render marble 2048x2048 EXR (48 MiB of f32 RGB)" \
     render marble -o "$dir/m2.exr" --size 2048x2048
+peak "render marble 4096x4096 PNG (192 MiB of f32 RGB)" \
+    render marble -o "$dir/m.png" --size 4096x4096
+peak "render marble 2048x2048 PNG (48 MiB of f32 RGB)" \
+    render marble -o "$dir/m2.png" --size 2048x2048

@@ -31,6 +31,7 @@ pub mod ewa;
 pub mod ktx2;
 pub mod load;
 pub mod mipmap;
+pub mod png_data;
 pub mod sample;
 pub mod table;
 pub mod wrap;

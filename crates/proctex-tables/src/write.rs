@@ -14,6 +14,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use crate::color_space::{linear_to_srgb, linear_to_srgb8, ColorSpace};
+use crate::png_data::ImageData;
 
 /// Bit depth of an integer image format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -252,10 +253,6 @@ pub fn quantize(v: f32, space: ColorSpace, is_alpha: bool, max: u32) -> u32 {
     (e * max as f32 + 0.5) as u32
 }
 
-/// The PNG compression level of every file written: fdeflate's fast mode, which encodes a
-/// 512² RGB render several times faster than the balanced level for files a little larger.
-pub const PNG_COMPRESSION: png::Compression = png::Compression::Fast;
-
 /// A PNG encoder with the header fields of a `width × height × channels` image.
 fn png_encoder<W: Write>(
     w: W,
@@ -276,7 +273,6 @@ fn png_encoder<W: Write>(
         Depth::Eight => png::BitDepth::Eight,
         Depth::Sixteen => png::BitDepth::Sixteen,
     });
-    enc.set_compression(PNG_COMPRESSION);
     if space == ColorSpace::Srgb {
         enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
     } else {
@@ -285,26 +281,27 @@ fn png_encoder<W: Write>(
     enc
 }
 
-/// Quantises interleaved linear floats into PNG sample bytes (big-endian for 16 bits),
-/// appending to `bytes`.
-fn quantize_into(
-    data: &[f32],
-    channels: usize,
-    depth: Depth,
-    space: ColorSpace,
-    bytes: &mut Vec<u8>,
-) {
+/// Bytes per PNG sample at `depth`.
+fn sample_bytes(depth: Depth) -> usize {
+    if depth == Depth::Sixteen {
+        2
+    } else {
+        1
+    }
+}
+
+/// Quantises interleaved linear floats into PNG sample bytes (big-endian for 16 bits) in
+/// `bytes` (`data.len()` samples of [`sample_bytes`] each).
+fn quantize_into(data: &[f32], channels: usize, depth: Depth, space: ColorSpace, bytes: &mut [u8]) {
     use rayon::prelude::*;
     let alpha = |i: usize| channels.is_multiple_of(2) && i % channels == channels - 1;
     // Whole pixels per chunk, so `alpha` sees each value's channel; chunks are quantised in
     // parallel (each value on its own: the bytes do not depend on the split).
     let chunk = channels * 4096;
-    let width = if depth == Depth::Sixteen { 2 } else { 1 };
-    let start = bytes.len();
-    bytes.resize(start + data.len() * width, 0);
-    bytes[start..]
-        .par_chunks_mut(chunk * width)
+    bytes
+        .par_chunks_mut(chunk * sample_bytes(depth))
         .zip(data.par_chunks(chunk))
+        .with_max_len(1)
         .for_each(|(out, vals)| match depth {
             Depth::Eight => {
                 for (i, (o, &v)) in out.iter_mut().zip(vals).enumerate() {
@@ -322,9 +319,12 @@ fn quantize_into(
 /// Writes a `width × height × channels` PNG file atomically, band of rows by band of rows,
 /// without ever holding the whole image: `fill(first_row, buf)` must fill `buf` with the
 /// interleaved linear floats of the rows `first_row ..` (`buf.len()` is a whole number of
-/// rows, at most `band_rows`; the last band may be shorter). The file decodes to the same
-/// pixels as [`write_png`] of the whole raster (the compressed stream is cut differently). Memory: one band of floats and its quantised bytes,
-/// plus the encoder's own buffers.
+/// rows, at most `band_rows`; the last band may be shorter). Each band is quantised and
+/// encoded while `fill` computes the next one (both in rayon's current pool). The file has
+/// the same bytes as [`write_png`] of the whole raster, for any `band_rows`
+/// ([`crate::png_data`] cuts the image data by the row length alone). Memory: two bands of
+/// floats and one of quantised bytes, plus the encoder's pending rows (less than one
+/// segment) and the segments in flight.
 #[allow(clippy::too_many_arguments)]
 pub fn write_png_bands<F>(
     path: &Path,
@@ -337,7 +337,7 @@ pub fn write_png_bands<F>(
     mut fill: F,
 ) -> Result<(), WriteError>
 where
-    F: FnMut(usize, &mut [f32]),
+    F: FnMut(usize, &mut [f32]) + Send,
 {
     if width == 0 || height == 0 || !(1..=4).contains(&channels) {
         return Err(WriteError::Shape(format!(
@@ -352,27 +352,52 @@ where
     {
         let enc = png_encoder(file.writer(), width, height, channels, depth, space);
         let mut writer = enc.write_header().map_err(|e| encode(e.to_string()))?;
-        let mut stream = writer.stream_writer().map_err(|e| encode(e.to_string()))?;
-        let band_rows = band_rows.max(1);
+        let mut data = image_data(width, height, channels, depth);
+        let band_rows = band_rows.max(1).min(height);
         let row = width * channels;
-        let mut buf = vec![0.0f32; band_rows.min(height) * row];
-        let mut bytes = Vec::with_capacity(buf.len() * if depth == Depth::Sixteen { 2 } else { 1 });
+        let mut band = vec![0.0f32; band_rows * row];
+        let mut next = vec![0.0f32; band_rows * row];
+        let mut bytes = vec![0u8; band.len() * sample_bytes(depth)];
+        fill(0, &mut band);
         let mut y = 0;
         while y < height {
             let rows = band_rows.min(height - y);
-            let band = &mut buf[..rows * row];
-            fill(y, band);
-            bytes.clear();
-            quantize_into(band, channels, depth, space, &mut bytes);
-            stream
-                .write_all(&bytes)
-                .map_err(|e| encode(e.to_string()))?;
-            y += rows;
+            let next_y = y + rows;
+            let next_rows = band_rows.min(height - next_y);
+            let (pieces, ()) = rayon::join(
+                || {
+                    let bytes = &mut bytes[..rows * row * sample_bytes(depth)];
+                    quantize_into(&band[..rows * row], channels, depth, space, bytes);
+                    data.push(bytes)
+                },
+                || {
+                    if next_rows > 0 {
+                        fill(next_y, &mut next[..next_rows * row]);
+                    }
+                },
+            );
+            write_pieces(&mut writer, pieces.map_err(encode)?).map_err(encode)?;
+            std::mem::swap(&mut band, &mut next);
+            y = next_y;
         }
-        stream.finish().map_err(|e| encode(e.to_string()))?;
         writer.finish().map_err(|e| encode(e.to_string()))?;
     }
     file.commit()
+}
+
+/// The image data encoder of a `width × height × channels` PNG at `depth`.
+fn image_data(width: usize, height: usize, channels: usize, depth: Depth) -> ImageData {
+    ImageData::new(width * channels * sample_bytes(depth), height)
+}
+
+/// Writes encoded image data segments as `IDAT` chunks.
+fn write_pieces<W: Write>(writer: &mut png::Writer<W>, pieces: Vec<Vec<u8>>) -> Result<(), String> {
+    for piece in pieces {
+        writer
+            .write_chunk(png::chunk::IDAT, &piece)
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
 }
 
 /// Encodes `r` into PNG bytes on `w`.
@@ -384,9 +409,11 @@ pub fn encode_png<W: Write>(
 ) -> Result<(), String> {
     let enc = png_encoder(w, r.width, r.height, r.channels, depth, space);
     let mut writer = enc.write_header().map_err(|e| e.to_string())?;
-    let mut bytes = Vec::new();
+    // Zeroed by the allocator (fresh pages, faulted in by the threads that quantise).
+    let mut bytes = vec![0u8; r.data.len() * sample_bytes(depth)];
     quantize_into(r.data, r.channels, depth, space, &mut bytes);
-    writer.write_image_data(&bytes).map_err(|e| e.to_string())?;
+    let mut data = image_data(r.width, r.height, r.channels, depth);
+    write_pieces(&mut writer, data.push(&bytes)?)?;
     writer.finish().map_err(|e| e.to_string())
 }
 

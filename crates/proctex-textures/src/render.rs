@@ -147,7 +147,10 @@ pub fn render_rows<S, I, E>(
     }
     let done = AtomicUsize::new(0);
     let total = tiles.len();
-    tiles.into_par_iter().for_each_init(
+    // One tile per job: rayon's adaptive split would otherwise leave each thread a run of
+    // about 1/(2·threads) of the tiles that no idle thread can take over, and a thread
+    // slowed down near the end finishes it alone.
+    tiles.into_par_iter().with_max_len(1).for_each_init(
         || (init(), [vec![], vec![], vec![], vec![]]),
         |(scratch, pts), (t, rows)| {
             let w = t.x1 - t.x0;

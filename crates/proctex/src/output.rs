@@ -117,10 +117,6 @@ pub fn render_bytes(width: usize, height: usize, channels: usize, depth: Depth) 
     px * 4 + px * if depth == Depth::Sixteen { 2 } else { 1 }
 }
 
-/// A whole-image PNG render bigger than this (float buffer plus encoded pixels) is
-/// streamed band by band instead ([`render_to_png_streaming`]): 256 MiB.
-pub const STREAM_ABOVE_BYTES: u128 = 256 << 20;
-
 /// Floats per band of a streamed render: about 8 MiB of floats.
 const BAND_FLOATS: usize = 2 << 20;
 
@@ -137,8 +133,8 @@ pub fn band_rows(width: usize, channels: usize, tile: usize) -> usize {
     }
 }
 
-/// Memory a streamed PNG render needs beyond the encoder's own buffers: one band of floats,
-/// the same again for the tiles being assembled, and the band's encoded pixels.
+/// Memory a streamed PNG render needs beyond the encoder's own buffers: the band of floats
+/// being encoded, the next one being rendered, and the band's quantised pixels.
 #[must_use]
 pub fn streaming_bytes(
     width: usize,
@@ -152,18 +148,12 @@ pub fn streaming_bytes(
     px * 8 + px * if depth == Depth::Sixteen { 2 } else { 1 }
 }
 
-/// True when a PNG render of this size goes through [`render_to_png_streaming`].
-#[must_use]
-pub fn streams(width: usize, height: usize, channels: usize, depth: Depth) -> bool {
-    render_bytes(width, height, channels, depth) > STREAM_ABOVE_BYTES
-}
-
 /// Like [`check_size`], for a render written to `format`.
 ///
 /// Every render is first held to the whole-image limit of [`check_size`]: the limit is the
 /// guard against a size asked for by mistake (`100000x100000` would need 139.7 GiB as one
-/// image and a 30 GB file), so streaming does not lift it. A PNG large enough to be streamed
-/// ([`streams`]) then really needs only one band ([`streaming_bytes`]), which must also fit.
+/// image and a 30 GB file), so streaming does not lift it. A PNG, streamed, then really needs
+/// only two bands ([`streaming_bytes`]), which must also fit.
 pub fn check_size_for(
     format: Format,
     width: usize,
@@ -172,7 +162,7 @@ pub fn check_size_for(
     depth: Depth,
 ) -> Result<(), Error> {
     check_size(width, height, channels, depth)?;
-    if format == Format::Png && streams(width, height, channels, depth) {
+    if format == Format::Png {
         let need = streaming_bytes(width, height, channels, depth, 64);
         if need > MAX_RENDER_BYTES {
             return Err(Error::Limit(format!(
@@ -478,8 +468,8 @@ fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -
 /// rows ([`band_rows`]): each band is rendered in parallel tiles, mapped for display like
 /// [`write_output`], quantised and handed to the PNG stream encoder before the next band is
 /// rendered, so memory stays at one band ([`streaming_bytes`]) plus the encoder's buffers
-/// whatever the image size. The file decodes to the same pixels as [`render_output`]
-/// followed by [`write_output`] (tested; the compressed stream is cut differently). `progress(done_rows, height)` is called after each band.
+/// whatever the image size. The file has the same bytes as [`render_output`] followed by
+/// [`write_output`] (tested). `progress(done_rows, height)` is called after each band.
 pub fn render_to_png_streaming(
     path: &Path,
     output: &CompiledOutput,
@@ -546,9 +536,14 @@ mod tests {
         // 100000² RGB at 8 bits: 10¹⁰ px × 3 × (4 + 1) bytes = 1.5·10¹¹ B = 139.7 GiB.
         let e = check_size_for(Format::Png, 100_000, 100_000, 3, Depth::Eight).unwrap_err();
         assert!(e.to_string().contains("would need 139.7 GiB"), "{e}");
-        // 16384² RGB at 16 bits: 2²⁸ × 3 × 6 B = 4.5 GiB, under the limit, and streamed.
+        // 16384² RGB at 16 bits: 2²⁸ × 3 × 6 B = 4.5 GiB, under the limit, and streamed in
+        // bands of 42 rows (8 MiB of floats each; two in flight, and the band's 16-bit samples).
         assert!(check_size_for(Format::Png, 16384, 16384, 3, Depth::Sixteen).is_ok());
-        assert!(streams(16384, 16384, 3, Depth::Sixteen));
+        assert_eq!(band_rows(16384, 3, 64), 42);
+        assert_eq!(
+            streaming_bytes(16384, 16384, 3, Depth::Sixteen, 64),
+            16384 * 42 * 3 * 10
+        );
         assert!(check_size_for(Format::Png, 0, 16, 1, Depth::Eight).is_err());
     }
 }

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use proctex::output::{
-    check_target, render_output, render_to_png_streaming, streams, write_output, RenderOptions,
+    check_target, render_output, render_to_png_streaming, write_output, RenderOptions,
 };
 use proctex::tables::write::{Depth, Format};
 
@@ -131,8 +131,9 @@ pub(crate) fn run(args: &Args) -> CliResult<()> {
     let channels = output.program.channels();
     let format = Format::from_path(&args.out)?;
     proctex::output::check_size_for(format, opts.width, opts.height, channels, opts.depth)?;
-    if format == Format::Png && streams(opts.width, opts.height, channels, opts.depth) {
-        // Large PNGs are rendered and encoded band by band: memory stays at one band.
+    if format == Format::Png {
+        // PNGs are rendered and encoded band by band, each band encoded while the next is
+        // rendered: memory stays at two bands whatever the size.
         let bar = progress::bar(args.quiet, "rows");
         render_to_png_streaming(&args.out, output, &opts, &|done, total| {
             bar.set_length(total as u64);
