@@ -294,23 +294,30 @@ fn sample_bytes(depth: Depth) -> usize {
 /// `bytes` (`data.len()` samples of [`sample_bytes`] each).
 fn quantize_into(data: &[f32], channels: usize, depth: Depth, space: ColorSpace, bytes: &mut [u8]) {
     use rayon::prelude::*;
-    let alpha = |i: usize| channels.is_multiple_of(2) && i % channels == channels - 1;
-    // Whole pixels per chunk, so `alpha` sees each value's channel; chunks are quantised in
-    // parallel (each value on its own: the bytes do not depend on the split).
+    // Grey + alpha and RGBA carry alpha last, which stays linear.
+    let alpha = channels.is_multiple_of(2);
+    // Whole pixels per chunk, quantised pixel by pixel (the channel from the position in
+    // the pixel, not a division per value); chunks in parallel, each value on its own, so
+    // the bytes do not depend on the split.
     let chunk = channels * 4096;
+    let sb = sample_bytes(depth);
     bytes
-        .par_chunks_mut(chunk * sample_bytes(depth))
+        .par_chunks_mut(chunk * sb)
         .zip(data.par_chunks(chunk))
         .with_max_len(1)
-        .for_each(|(out, vals)| match depth {
-            Depth::Eight => {
-                for (i, (o, &v)) in out.iter_mut().zip(vals).enumerate() {
-                    *o = quantize(v, space, alpha(i), 255) as u8;
-                }
-            }
-            Depth::Sixteen => {
-                for (i, (o, &v)) in out.chunks_exact_mut(2).zip(vals).enumerate() {
-                    o.copy_from_slice(&(quantize(v, space, alpha(i), 65535) as u16).to_be_bytes());
+        .for_each(|(out, vals)| {
+            for (o, px) in out
+                .chunks_exact_mut(channels * sb)
+                .zip(vals.chunks_exact(channels))
+            {
+                for (c, &v) in px.iter().enumerate() {
+                    let is_alpha = alpha && c == channels - 1;
+                    match depth {
+                        Depth::Eight => o[c] = quantize(v, space, is_alpha, 255) as u8,
+                        Depth::Sixteen => o[2 * c..2 * c + 2].copy_from_slice(
+                            &(quantize(v, space, is_alpha, 65535) as u16).to_be_bytes(),
+                        ),
+                    }
                 }
             }
         });
