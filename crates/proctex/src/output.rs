@@ -466,9 +466,9 @@ fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -
 
 /// Renders `output` with `opts` straight into a PNG file at `path`, band of rows by band of
 /// rows ([`band_rows`]): each band is rendered in parallel tiles, mapped for display like
-/// [`write_output`], quantised and handed to the PNG stream encoder before the next band is
-/// rendered, so memory stays at one band ([`streaming_bytes`]) plus the encoder's buffers
-/// whatever the image size. The file has the same bytes as [`render_output`] followed by
+/// [`write_output`], then quantised and encoded while the next band renders, so memory stays
+/// at two bands ([`streaming_bytes`]) plus the encoder's segments in flight whatever the
+/// image size. The file has the same bytes as [`render_output`] followed by
 /// [`write_output`] (tested). `progress(done_rows, height)` is called after each band.
 pub fn render_to_png_streaming(
     path: &Path,
