@@ -39,12 +39,13 @@ pub fn linear_to_srgb8(c: f32) -> u8 {
     if c >= 1.0 {
         return 255;
     }
-    // `c · 4096` is exact (a power of two), so the bucket's start is at or below `c`.
-    let mut code = t.bucket[(c * BUCKETS as f32) as usize];
-    while code < 255 && c >= t.thresholds[code as usize] {
-        code += 1;
-    }
-    code
+    // `c · 4096` is exact (a power of two), so the bucket's start is at or below `c`. At
+    // most two steps lie inside a bucket: two comparisons without branches (whose outcome
+    // no predictor could guess); `thresholds[255]` is +∞, so 255 is never passed.
+    let mut code = usize::from(t.bucket[(c * BUCKETS as f32) as usize]);
+    code += usize::from(c >= t.thresholds[code]);
+    code += usize::from(c >= t.thresholds[code]);
+    code as u8
 }
 
 /// The direct 8-bit code (`linear_to_srgb8`'s definition; `linear_to_srgb` clamps and maps
@@ -56,8 +57,8 @@ fn srgb8_direct(c: f32) -> u8 {
 const BUCKETS: usize = 4096;
 
 struct Srgb8Table {
-    /// `thresholds[k]`: the smallest value whose code is `k + 1`.
-    thresholds: [f32; 255],
+    /// `thresholds[k]`: the smallest value whose code is `k + 1`; `thresholds[255]` = +∞.
+    thresholds: [f32; 256],
     /// The code at the start of each bucket `[i/4096, (i+1)/4096)`.
     bucket: [u8; BUCKETS],
 }
@@ -65,8 +66,8 @@ struct Srgb8Table {
 fn srgb8_table() -> &'static Srgb8Table {
     static TABLE: std::sync::OnceLock<Srgb8Table> = std::sync::OnceLock::new();
     TABLE.get_or_init(|| {
-        let mut thresholds = [0.0f32; 255];
-        for (k, t) in thresholds.iter_mut().enumerate() {
+        let mut thresholds = [f32::INFINITY; 256];
+        for (k, t) in thresholds[..255].iter_mut().enumerate() {
             let code = k as u8 + 1;
             // Bisection over the bit patterns of [0, 1]: `lo` has a smaller code, `hi` not.
             let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
@@ -119,7 +120,7 @@ mod tests {
     fn linear_to_srgb8_is_the_formula_exactly() {
         let t = srgb8_table();
         let mut checked = 0u64;
-        for &th in &t.thresholds {
+        for &th in &t.thresholds[..255] {
             let b = th.to_bits();
             for bits in b.saturating_sub(4096)..=b + 4096 {
                 let c = f32::from_bits(bits);
