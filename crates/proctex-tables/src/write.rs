@@ -455,9 +455,10 @@ pub fn write_exr(path: &Path, r: RasterRef<'_>) -> Result<(), WriteError> {
 }
 
 /// Encodes `r` as a 32-bit float OpenEXR image on `w` (the bytes [`write_exr`] writes):
-/// RLE-compressed 64² tiles in increasing order. The tiles are compressed in parallel; the
-/// declared order makes the encoder write them sorted, so the bytes do not depend on which
-/// tile finishes first (with the format's "unspecified" order they would).
+/// RLE-compressed 64² tiles in increasing order. The tiles are compressed in parallel (unless
+/// the current rayon pool has one thread); the declared order makes the encoder write them
+/// sorted, so the bytes do not depend on which tile finishes first (with the format's
+/// "unspecified" order they would) nor on the threads.
 pub fn encode_exr<W: Write + std::io::Seek>(w: &mut W, r: RasterRef<'_>) -> Result<(), String> {
     use exr::prelude::*;
     check(&r).map_err(|e| e.to_string())?;
@@ -468,40 +469,46 @@ pub fn encode_exr<W: Write + std::io::Seek>(w: &mut W, r: RasterRef<'_>) -> Resu
     let (width, c, d) = (r.width, r.channels, r.data);
     let at = move |p: Vec2<usize>, k: usize| d[(p.1 * width + p.0) * c + k];
     let size = (r.width, r.height);
+    // The exr crate compresses on threads of its own; in a one-thread pool (`--threads 1`)
+    // it compresses on the caller's thread instead (the same bytes: the order is fixed).
+    let parallel = rayon::current_num_threads() > 1;
+    macro_rules! write_to {
+        ($image:expr) => {{
+            let image = $image;
+            let writer = image.write();
+            if parallel {
+                writer.to_buffered(&mut *w)
+            } else {
+                writer.non_parallel().to_buffered(&mut *w)
+            }
+        }};
+    }
     let result = match c {
-        1 => Image::from_encoded_channels(
+        1 => write_to!(Image::from_encoded_channels(
             size,
             encoding,
             SpecificChannels::build()
                 .with_channel("Y")
                 .with_pixel_fn(move |p| (at(p, 0),)),
-        )
-        .write()
-        .to_buffered(&mut *w),
-        2 => Image::from_encoded_channels(
+        )),
+        2 => write_to!(Image::from_encoded_channels(
             size,
             encoding,
             SpecificChannels::build()
                 .with_channel("Y")
                 .with_channel("A")
                 .with_pixel_fn(move |p| (at(p, 0), at(p, 1))),
-        )
-        .write()
-        .to_buffered(&mut *w),
-        3 => Image::from_encoded_channels(
+        )),
+        3 => write_to!(Image::from_encoded_channels(
             size,
             encoding,
             SpecificChannels::rgb(move |p: Vec2<usize>| (at(p, 0), at(p, 1), at(p, 2))),
-        )
-        .write()
-        .to_buffered(&mut *w),
-        _ => Image::from_encoded_channels(
+        )),
+        _ => write_to!(Image::from_encoded_channels(
             size,
             encoding,
             SpecificChannels::rgba(move |p: Vec2<usize>| (at(p, 0), at(p, 1), at(p, 2), at(p, 3))),
-        )
-        .write()
-        .to_buffered(&mut *w),
+        )),
     };
     result.map_err(|e| e.to_string())
 }

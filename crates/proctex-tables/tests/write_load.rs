@@ -134,4 +134,10 @@ fn exr_bytes_do_not_depend_on_tile_completion_order() {
     for run in 0..8 {
         assert!(encode() == first, "encoding {run} differs from the first");
     }
+    // In a one-thread pool the crate compresses on the caller's thread: the same bytes.
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    assert!(one.install(encode) == first, "one thread differs");
 }

@@ -299,6 +299,30 @@ pub fn write_output(
     raster: Raster,
     depth: Depth,
 ) -> Result<(), Error> {
+    write_output_with(path, output, raster, depth, None)
+}
+
+/// [`write_output`] on `threads` threads (`None`: all cores), as [`RenderOptions::threads`]
+/// does for the render: the same bytes for any count.
+///
+/// # Errors
+/// As [`write_output`]; [`Error::Threads`] when the threads cannot be started.
+pub fn write_output_with(
+    path: &Path,
+    output: &CompiledOutput,
+    raster: Raster,
+    depth: Depth,
+    threads: Option<usize>,
+) -> Result<(), Error> {
+    with_threads(threads, || write_output_now(path, output, raster, depth))?
+}
+
+fn write_output_now(
+    path: &Path,
+    output: &CompiledOutput,
+    raster: Raster,
+    depth: Depth,
+) -> Result<(), Error> {
     let (raster, opts) = for_format(output, raster, Format::from_path(path)?, depth);
     let r = RasterRef {
         width: raster.width,

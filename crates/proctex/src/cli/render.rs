@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use proctex::output::{
-    check_target, render_output, render_to_png_streaming, write_output, RenderOptions,
+    check_target, render_output, render_to_png_streaming, write_output_with, RenderOptions,
 };
 use proctex::tables::write::{Depth, Format};
 
@@ -148,5 +148,5 @@ pub(crate) fn run(args: &Args) -> CliResult<()> {
         bar.set_position(done as u64);
     })?;
     bar.finish_and_clear();
-    write_output(&args.out, output, raster, opts.depth).map_err(CliError::from)
+    write_output_with(&args.out, output, raster, opts.depth, opts.threads).map_err(CliError::from)
 }
