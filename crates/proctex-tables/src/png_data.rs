@@ -99,8 +99,7 @@ impl ImageData {
         };
         let (now, rest) = data.split_at(take * self.row_bytes);
         let pieces = self.encode(now, last)?;
-        let rest = rest.to_vec();
-        self.pending = rest;
+        self.pending = rest.to_vec();
         Ok(pieces)
     }
 

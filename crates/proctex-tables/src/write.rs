@@ -25,6 +25,17 @@ pub enum Depth {
     Sixteen,
 }
 
+impl Depth {
+    /// Bytes per sample: 1 or 2.
+    #[must_use]
+    pub fn bytes(self) -> usize {
+        match self {
+            Depth::Eight => 1,
+            Depth::Sixteen => 2,
+        }
+    }
+}
+
 /// A file format chosen from a path's extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Format {
@@ -281,17 +292,8 @@ fn png_encoder<W: Write>(
     enc
 }
 
-/// Bytes per PNG sample at `depth`.
-fn sample_bytes(depth: Depth) -> usize {
-    if depth == Depth::Sixteen {
-        2
-    } else {
-        1
-    }
-}
-
 /// Quantises interleaved linear floats into PNG sample bytes (big-endian for 16 bits) in
-/// `bytes` (`data.len()` samples of [`sample_bytes`] each).
+/// `bytes` (`data.len()` samples of [`Depth::bytes`] each).
 fn quantize_into(data: &[f32], channels: usize, depth: Depth, space: ColorSpace, bytes: &mut [u8]) {
     use rayon::prelude::*;
     // Grey + alpha and RGBA carry alpha last, which stays linear.
@@ -300,7 +302,7 @@ fn quantize_into(data: &[f32], channels: usize, depth: Depth, space: ColorSpace,
     // the pixel, not a division per value); chunks in parallel, each value on its own, so
     // the bytes do not depend on the split.
     let chunk = channels * 4096;
-    let sb = sample_bytes(depth);
+    let sb = depth.bytes();
     bytes
         .par_chunks_mut(chunk * sb)
         .zip(data.par_chunks(chunk))
@@ -364,7 +366,7 @@ where
         let row = width * channels;
         let mut band = vec![0.0f32; band_rows * row];
         let mut next = vec![0.0f32; band_rows * row];
-        let mut bytes = vec![0u8; band.len() * sample_bytes(depth)];
+        let mut bytes = vec![0u8; band.len() * depth.bytes()];
         fill(0, &mut band);
         let mut y = 0;
         while y < height {
@@ -373,7 +375,7 @@ where
             let next_rows = band_rows.min(height - next_y);
             let (pieces, ()) = rayon::join(
                 || {
-                    let bytes = &mut bytes[..rows * row * sample_bytes(depth)];
+                    let bytes = &mut bytes[..rows * row * depth.bytes()];
                     quantize_into(&band[..rows * row], channels, depth, space, bytes);
                     data.push(bytes)
                 },
@@ -394,7 +396,7 @@ where
 
 /// The image data encoder of a `width × height × channels` PNG at `depth`.
 fn image_data(width: usize, height: usize, channels: usize, depth: Depth) -> ImageData {
-    ImageData::new(width * channels * sample_bytes(depth), height)
+    ImageData::new(width * channels * depth.bytes(), height)
 }
 
 /// Writes encoded image data segments as `IDAT` chunks.
@@ -417,7 +419,7 @@ pub fn encode_png<W: Write>(
     let enc = png_encoder(w, r.width, r.height, r.channels, depth, space);
     let mut writer = enc.write_header().map_err(|e| e.to_string())?;
     // Zeroed by the allocator (fresh pages, faulted in by the threads that quantise).
-    let mut bytes = vec![0u8; r.data.len() * sample_bytes(depth)];
+    let mut bytes = vec![0u8; r.data.len() * depth.bytes()];
     quantize_into(r.data, r.channels, depth, space, &mut bytes);
     let mut data = image_data(r.width, r.height, r.channels, depth);
     write_pieces(&mut writer, data.push(&bytes)?)?;

@@ -114,7 +114,7 @@ fn human(bytes: u128) -> String {
 #[must_use]
 pub fn render_bytes(width: usize, height: usize, channels: usize, depth: Depth) -> u128 {
     let px = width as u128 * height as u128 * channels as u128;
-    px * 4 + px * if depth == Depth::Sixteen { 2 } else { 1 }
+    px * 4 + px * depth.bytes() as u128
 }
 
 /// Floats per band of a streamed render: about 8 MiB of floats.
@@ -145,7 +145,7 @@ pub fn streaming_bytes(
 ) -> u128 {
     let rows = band_rows(width, channels, tile).min(height.max(1));
     let px = width as u128 * rows as u128 * channels as u128;
-    px * 8 + px * if depth == Depth::Sixteen { 2 } else { 1 }
+    px * 8 + px * depth.bytes() as u128
 }
 
 /// Like [`check_size`], for a render written to `format`.
