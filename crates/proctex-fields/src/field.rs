@@ -176,7 +176,9 @@ pub trait Kernel: Send + Sync {
         run_lanes::<F32x8, Self>(self, p, out);
     }
 
-    /// The block loop at the AVX2 level.
+    /// The block loop at the AVX2 level, on the crate-private eight-lane type with the
+    /// native `floor` and the two-permute table read (see `lane::Avx2F32`); creating its
+    /// values here, and only here, is what makes those sound.
     ///
     /// # Safety
     /// The CPU must support AVX2 and FMA.
@@ -187,7 +189,7 @@ pub trait Kernel: Send + Sync {
     where
         Self: Sized,
     {
-        run_lanes::<F32x8, Self>(self, p, out);
+        run_lanes::<crate::lane::Avx2F32, Self>(self, p, out);
     }
 
     /// The block loop at the AVX-512 level, on the crate-private 16-lane type whose table

@@ -10,7 +10,9 @@
 //! check it for every lane width and instruction-set level.
 //!
 //! The AVX-512 level runs a crate-private copy of [`F32x16`] whose [`Real::lookup16`] is
-//! one register permute (`vpermps`) instead of a gather; see `Avx512F32` below.
+//! one register permute (`vpermps`) instead of a gather, and the AVX2 level a copy of
+//! [`F32x8`] with the native `floor` and a two-permute `lookup16`; see `Avx512F32` and
+//! `Avx2F32` below.
 
 use core::ops::{Add, BitAnd, BitOr, BitXor, Div, Mul, Neg, Not, Shl, Shr, Sub};
 
@@ -244,10 +246,10 @@ fn floor_scalar(x: f32) -> f32 {
 /// [`floor_scalar`] by the instruction set's own rounding: `f32::floor` (one `vrndscaleps`
 /// at the AVX-512 level, against eight instructions for the branch-free sequence) plus
 /// `+0.0`, which turns `−0.0` into `+0.0` as [`floor_scalar`] does, so both give the same
-/// bits for every input (NaN passes through). Used by the 16-lane type only, which runs at
-/// the AVX-512 level: at the baseline x86-64 target (SSE2, no `roundps`) `f32::floor` is a
-/// library call per lane, so the eight-lane type, which also runs there, keeps
-/// [`floor_scalar`].
+/// bits for every input (NaN passes through). Used by the lane types of the AVX2 and
+/// AVX-512 levels (`vroundps`, `vrndscaleps`): at the baseline x86-64 target (SSE2, no
+/// `roundps`) `f32::floor` is a library call per lane, so [`F32x8`], which runs there,
+/// keeps [`floor_scalar`].
 #[inline(always)]
 fn floor_native(x: f32) -> f32 {
     x.floor() + 0.0
@@ -712,9 +714,73 @@ lane_types!(pub(crate) Avx512F32, Avx512U32, Avx512M32, WIDTH16, 64, floor_nativ
     }
 });
 
+// The AVX2 level's lane types: `F32x8` with the instruction set's own `floor`
+// (`vroundps`, where the baseline target has none) and `lookup16` as two 8-entry register
+// permutes and a blend (`vpermps` reads the low three index bits, bit 3 picks the half:
+// FastNoise2's way of reading a 16-entry table at AVX2), instead of eight scalar loads.
+// Private to the crate; the only code that creates a value of them is `Kernel::run_avx2`,
+// entered only after `dispatch::detected()` has found AVX2 on the CPU, which is what makes
+// the intrinsics below sound.
+#[cfg(target_arch = "x86_64")]
+lane_types!(pub(crate) Avx2F32, Avx2U32, Avx2M32, WIDTH, 32, floor_native, {
+    #[inline(always)]
+    fn lookup16(table: &[f32; 16], idx: Avx2U32) -> Self {
+        use core::arch::x86_64::{
+            __m256, __m256i, _mm256_blendv_ps, _mm256_castsi256_ps, _mm256_loadu_ps,
+            _mm256_permutevar8x32_ps, _mm256_slli_epi32,
+        };
+        // SAFETY: a value of `Avx2U32` exists only in code called from `Kernel::run_avx2`,
+        // which is only entered on a CPU with AVX2 (see above), so the instructions exist.
+        // The two loads read `table[0..8]` and `table[8..16]`, inside the array; `__m256i`
+        // and the 32-byte lane arrays have the same size, and every bit pattern is valid
+        // for both.
+        unsafe {
+            let lo = _mm256_loadu_ps(table.as_ptr());
+            let hi = _mm256_loadu_ps(table.as_ptr().add(8));
+            let i: __m256i = core::mem::transmute::<[u32; 8], __m256i>(idx.0);
+            let a = _mm256_permutevar8x32_ps(lo, i);
+            let b = _mm256_permutevar8x32_ps(hi, i);
+            // Bit 3 of the index moved to the sign bit, which is what the blend reads.
+            let upper = _mm256_castsi256_ps(_mm256_slli_epi32::<28>(i));
+            Avx2F32(core::mem::transmute::<__m256, [f32; 8]>(
+                _mm256_blendv_ps(a, b, upper),
+            ))
+        }
+    }
+});
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The AVX2 level's two-permute table read gives `table[idx & 15]` for every index
+    /// pattern (bit 3 picks the half, bits above it play no part).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_lookup16_reads_the_table() {
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn check() {
+            let table: [f32; 16] = core::array::from_fn(|i| (i as f32 - 7.5) * 0.37);
+            let mut r = crate::hash::SplitMix::new(7);
+            for round in 0..64u32 {
+                let idx: [u32; 8] = core::array::from_fn(|l| {
+                    if round < 32 {
+                        round * 8 + l as u32
+                    } else {
+                        r.next_u64() as u32
+                    }
+                });
+                let got = Avx2F32::lookup16(&table, Avx2U32(idx));
+                for l in 0..8 {
+                    assert_eq!(got.0[l].to_bits(), table[idx[l] as usize & 15].to_bits());
+                }
+            }
+        }
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has AVX2 and FMA (checked just above).
+            unsafe { check() };
+        }
+    }
 
     #[test]
     fn floor_matches_std_floor() {
