@@ -434,6 +434,23 @@ fn mask(b: bool) -> u32 {
     (b as u32).wrapping_neg()
 }
 
+/// `for $i in 0..$n { $body }` over the lanes of an 8- or 16-lane type, written out.
+///
+/// For the build's sake: every lane operation is inlined into the kernel's function before
+/// any optimisation (`#[inline(always)]`), so as a loop each arithmetic or bitwise
+/// operation — the most frequent in a kernel — is one more loop that LLVM's loop passes
+/// visit, in the whole kernel's function, before unrolling them all; `-Z llvm-time-trace`
+/// put most of the crate's optimisation time there. Written out, the speed table stays
+/// within its noise (the same bits by construction). `min` and `max` stay loops: written
+/// out, LLVM compiled the portable level's Worley search with more register spills (20–35 %
+/// slower).
+macro_rules! lanes {
+    ($i:ident < $n:expr, $body:expr) => {{
+        const { assert!($n == 8 || $n == 16, "lanes!: 8 or 16 lanes") };
+        written_out!($i < $n, [0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15], $body)
+    }};
+}
+
 macro_rules! lanewise {
     ($ty:ident, $tr:ident, $f:ident, $op:tt, $n:expr) => {
         impl $tr for $ty {
@@ -441,9 +458,7 @@ macro_rules! lanewise {
             #[inline(always)]
             fn $f(self, o: Self) -> Self {
                 let mut r = self.0;
-                for i in 0..$n {
-                    r[i] = self.0[i] $op o.0[i];
-                }
+                lanes!(i < $n, r[i] = self.0[i] $op o.0[i]);
                 $ty(r)
             }
         }

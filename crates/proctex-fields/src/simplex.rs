@@ -95,8 +95,8 @@
 //! node = "noise"
 //! ```
 
-use crate::field::{Kernel, KernelVisitor};
-use crate::gradient::GradientKernel;
+use crate::field::{Kernel, KernelVisitor, Points};
+use crate::gradient::{grad_block, GradientKernel};
 use crate::hash::{lattice, CellKeys};
 use crate::hypercube;
 use crate::lane::{Real, Uint};
@@ -615,8 +615,30 @@ impl<const CASE: u8> Kernel for Spec<'_, CASE> {
     }
 }
 
+impl<const CASE: u8> GradientKernel for Spec<'_, CASE> {
+    #[inline(always)]
+    fn eval_grad_lanes<R: Real>(&self, p: [R; 4]) -> (R, [R; 4]) {
+        self.0.eval_case::<R, true, CASE>(p)
+    }
+}
+
 impl GradientKernel for Simplex {
-    gradient_compiled_here!();
+    #[inline(never)]
+    fn eval_grad(&self, p: [f32; 4]) -> (f32, [f32; 4]) {
+        self.eval_grad_lanes(p)
+    }
+    /// One block loop per case, as for the values: the five cases' gradients in one loop
+    /// body made a function whose optimisation took a third of the crate's build time.
+    #[inline(never)]
+    fn eval_grad_block(&self, p: Points<'_>, value: &mut [f32], grad: [&mut [f32]; 4]) {
+        match self.case() {
+            0 => grad_block(&Spec::<0>(self), p, value, grad),
+            1 => grad_block(&Spec::<1>(self), p, value, grad),
+            2 => grad_block(&Spec::<2>(self), p, value, grad),
+            3 => grad_block(&Spec::<3>(self), p, value, grad),
+            _ => grad_block(&Spec::<4>(self), p, value, grad),
+        }
+    }
     #[inline(always)]
     fn eval_grad_lanes<R: Real>(&self, p: [R; 4]) -> (R, [R; 4]) {
         self.eval_any::<R, true>(p)

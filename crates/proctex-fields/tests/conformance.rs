@@ -973,6 +973,17 @@ fn analytic_gradients_match_central_differences() {
             let k = Simplex::new(2, d).with_frequency(1.5);
             report.push((format!("simplex {d}D"), gradient_misses("simplex", &k, d)));
         }
+        if d == 2 || d == 3 {
+            // The periodic cases (each its own gradient block loop).
+            let k = Simplex::new(2, d)
+                .with_frequency(1.5)
+                .with_period([6, 9, if d == 3 { 3 } else { 0 }, 0])
+                .expect("periods are multiples of 3");
+            report.push((
+                format!("periodic simplex {d}D"),
+                gradient_misses("periodic simplex", &k, d),
+            ));
+        }
     }
     for params in [
         FractalParams::fbm(3),
