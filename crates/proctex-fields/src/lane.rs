@@ -9,10 +9,11 @@
 //! bits for every input), the scalar and batch paths give the same bits; the dispatch tests
 //! check it for every lane width and instruction-set level.
 //!
-//! The AVX-512 level runs a crate-private copy of [`F32x16`] whose [`Real::lookup16`] is
-//! one register permute (`vpermps`) instead of a gather, and the AVX2 level a copy of
-//! [`F32x8`] with the native `floor` and a two-permute `lookup16`; see `Avx512F32` and
-//! `Avx2F32` below.
+//! The AVX2 and AVX-512 levels run crate-private lane types of their own (`avx2` and
+//! `avx512` below) whose operations are `core::arch` intrinsics on one register: the same
+//! bits as [`F32x8`] and [`F32x16`], with the native `floor`, table reads from registers
+//! (two `vpermps` and a blend at AVX2, one `vpermps` at AVX-512) and, at AVX-512, masks in
+//! mask registers.
 
 use core::ops::{Add, BitAnd, BitOr, BitXor, Div, Mul, Neg, Not, Shl, Shr, Sub};
 
@@ -466,8 +467,7 @@ macro_rules! lanewise {
 }
 
 macro_rules! lane_types {
-    ($vis:vis $F:ident, $U:ident, $M:ident, $n:expr, $al:literal, $floor:ident
-     $(, { $($real_extra:tt)* })?) => {
+    ($vis:vis $F:ident, $U:ident, $M:ident, $n:expr, $al:literal, $floor:ident) => {
 #[doc = concat!(stringify!($n), " `f32` lanes.")]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C, align($al))]
@@ -638,7 +638,6 @@ impl Real for $F {
     fn powf(self, e: f32) -> Self {
         $F(self.0.map(|v| libm::powf(v, e)))
     }
-    $($($real_extra)*)?
 }
 
 impl Uint for $U {
@@ -704,96 +703,226 @@ impl Uint for $U {
 lane_types!(pub F32x8, U32x8, M32x8, WIDTH, 32, floor_scalar);
 lane_types!(pub F32x16, U32x16, M32x16, WIDTH16, 64, floor_native);
 
-// The AVX-512 level's lane types: `F32x16` with `lookup16` as one `vpermps`. They are
-// private to the crate, and the only code that creates a value of them is
-// `Kernel::run_avx512`, which runs only after `dispatch::detected()` has found AVX-512 F
-// on the CPU: that is what makes the intrinsic below sound. (`F32x16` is public, so any
-// code on any CPU may use it; its `lookup16` stays the portable gather.)
+// The AVX2 and AVX-512 levels' lane types, written with `core::arch` intrinsics.
 #[cfg(target_arch = "x86_64")]
-lane_types!(pub(crate) Avx512F32, Avx512U32, Avx512M32, WIDTH16, 64, floor_native, {
-    const TABLE16: bool = true;
-    #[inline(always)]
-    fn lookup16(table: &[f32; 16], idx: Avx512U32) -> Self {
-        use core::arch::x86_64::{__m512, __m512i, _mm512_permutexvar_ps};
-        // SAFETY: a value of `Avx512U32` exists only in code called from
-        // `Kernel::run_avx512`, which is only entered on a CPU with AVX-512 F (see above),
-        // so the instruction exists. `__m512`/`__m512i` and the 64-byte lane arrays have the
-        // same size, and every bit pattern is valid for both.
-        unsafe {
-            let t: __m512 = core::mem::transmute::<[f32; 16], __m512>(*table);
-            let i: __m512i = core::mem::transmute::<[u32; 16], __m512i>(idx.0);
-            Avx512F32(core::mem::transmute::<__m512, [f32; 16]>(
-                _mm512_permutexvar_ps(i, t),
-            ))
-        }
-    }
-});
-
-// The AVX2 level's lane types: `F32x8` with the instruction set's own `floor`
-// (`vroundps`, where the baseline target has none) and `lookup16` as two 8-entry register
-// permutes and a blend (`vpermps` reads the low three index bits, bit 3 picks the half:
-// FastNoise2's way of reading a 16-entry table at AVX2), instead of eight scalar loads.
-// Private to the crate; the only code that creates a value of them is `Kernel::run_avx2`,
-// entered only after `dispatch::detected()` has found AVX2 on the CPU, which is what makes
-// the intrinsics below sound.
+mod avx2;
 #[cfg(target_arch = "x86_64")]
-lane_types!(pub(crate) Avx2F32, Avx2U32, Avx2M32, WIDTH, 32, floor_native, {
-    #[inline(always)]
-    fn lookup16(table: &[f32; 16], idx: Avx2U32) -> Self {
-        use core::arch::x86_64::{
-            __m256, __m256i, _mm256_blendv_ps, _mm256_castsi256_ps, _mm256_loadu_ps,
-            _mm256_permutevar8x32_ps, _mm256_slli_epi32,
-        };
-        // SAFETY: a value of `Avx2U32` exists only in code called from `Kernel::run_avx2`,
-        // which is only entered on a CPU with AVX2 (see above), so the instructions exist.
-        // The two loads read `table[0..8]` and `table[8..16]`, inside the array; `__m256i`
-        // and the 32-byte lane arrays have the same size, and every bit pattern is valid
-        // for both.
-        unsafe {
-            let lo = _mm256_loadu_ps(table.as_ptr());
-            let hi = _mm256_loadu_ps(table.as_ptr().add(8));
-            let i: __m256i = core::mem::transmute::<[u32; 8], __m256i>(idx.0);
-            let a = _mm256_permutevar8x32_ps(lo, i);
-            let b = _mm256_permutevar8x32_ps(hi, i);
-            // Bit 3 of the index moved to the sign bit, which is what the blend reads.
-            let upper = _mm256_castsi256_ps(_mm256_slli_epi32::<28>(i));
-            Avx2F32(core::mem::transmute::<__m256, [f32; 8]>(
-                _mm256_blendv_ps(a, b, upper),
-            ))
-        }
-    }
-});
+mod avx512;
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx2::Avx2F32;
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx512::Avx512F32;
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// The AVX2 level's two-permute table read gives `table[idx & 15]` for every index
-    /// pattern (bit 3 picks the half, bits above it play no part).
-    #[cfg(target_arch = "x86_64")]
-    #[test]
-    fn avx2_lookup16_reads_the_table() {
-        #[target_feature(enable = "avx2,fma")]
-        unsafe fn check() {
-            let table: [f32; 16] = core::array::from_fn(|i| (i as f32 - 7.5) * 0.37);
-            let mut r = crate::hash::SplitMix::new(7);
-            for round in 0..64u32 {
-                let idx: [u32; 8] = core::array::from_fn(|l| {
-                    if round < 32 {
-                        round * 8 + l as u32
+    /// `a` and `b` hold the same bits in every lane.
+    #[track_caller]
+    fn same<A: Real, B: Real>(a: A, b: B, what: &str) {
+        assert_eq!(A::LANES, B::LANES);
+        for l in 0..A::LANES {
+            let (x, y) = (a.lane(l), b.lane(l));
+            assert_eq!(x.to_bits(), y.to_bits(), "{what}, lane {l}: {x} vs {y}");
+        }
+    }
+
+    /// [`same`] for integer lanes.
+    #[track_caller]
+    fn same_u<A: Uint, B: Uint>(a: A, b: B, what: &str) {
+        same(A::R::from_bits(a), B::R::from_bits(b), what);
+    }
+
+    /// A mask as ones and zeros.
+    fn ones<A: Real>(m: A::M) -> A {
+        A::select(m, A::one(), A::zero())
+    }
+
+    /// Every operation of the intrinsic lane type `A` gives the bits of the array lane type
+    /// `B` of the same width, on values that include the edge cases (NaN, ±∞, ±0, 2²³ ± ½,
+    /// the `i32` range's ends) and index patterns of every shape. Inlined into the callers'
+    /// `#[target_feature]` functions.
+    #[inline(always)]
+    fn intrinsics_agree<A: Real, B: Real>() {
+        let special = [
+            f32::NAN,
+            -f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -0.0,
+            0.0,
+            1.0,
+            -1.0,
+            0.5,
+            -2.5,
+            8_388_607.5,
+            -8_388_608.5,
+            3e9,
+            -3e9,
+            2_147_483_520.0,
+            -2_147_483_648.0,
+            1e-40,
+            f32::MAX,
+        ];
+        let mut r = crate::hash::SplitMix::new(11);
+        let n = A::LANES;
+        let table: Vec<f32> = (0..64).map(|i| (i as f32 - 31.5) * 0.37).collect();
+        let table16: [f32; 16] = core::array::from_fn(|i| table[i * 3]);
+        let utable: Vec<u32> = (0..64).map(|_| r.next_u64() as u32).collect();
+        for round in 0..400 {
+            let xs: Vec<f32> = (0..n)
+                .map(|_| match r.next_u64() % 4 {
+                    0 => special[(r.next_u64() % special.len() as u64) as usize],
+                    1 => r.range(-4.0, 4.0),
+                    // Any bit pattern, a NaN made quiet (the portable `floor` returns a
+                    // signalling NaN as it is, the instruction quiets it; no kernel
+                    // output tells them apart).
+                    2 => {
+                        let v = f32::from_bits(r.next_u64() as u32);
+                        if v.is_nan() {
+                            f32::from_bits(v.to_bits() | 0x0040_0000)
+                        } else {
+                            v
+                        }
+                    }
+                    _ => r.range(-1e6, 1e6),
+                })
+                .collect();
+            let ys: Vec<f32> = (0..n)
+                .map(|l| {
+                    if r.next_u64().is_multiple_of(4) {
+                        xs[l]
+                    } else {
+                        special[(r.next_u64() % special.len() as u64) as usize] * 0.5
+                            + r.range(-3.0, 3.0)
+                    }
+                })
+                .collect();
+            let us: Vec<u32> = (0..n)
+                .map(|l| match round % 3 {
+                    0 => r.next_u64() as u32,
+                    1 => (round * n + l) as u32,
+                    _ => [0, 1, u32::MAX, 1 << 31, 255][(r.next_u64() % 5) as usize],
+                })
+                .collect();
+            let vs: Vec<u32> = (0..n)
+                .map(|l| {
+                    if r.next_u64().is_multiple_of(3) {
+                        us[l]
                     } else {
                         r.next_u64() as u32
                     }
-                });
-                let got = Avx2F32::lookup16(&table, Avx2U32(idx));
-                for l in 0..8 {
-                    assert_eq!(got.0[l].to_bits(), table[idx[l] as usize & 15].to_bits());
-                }
+                })
+                .collect();
+            let (xa, xb) = (A::load(&xs), B::load(&xs));
+            let (ya, yb) = (A::load(&ys), B::load(&ys));
+            let ua = A::from_fn(|l| f32::from_bits(us[l])).to_bits();
+            let ub = B::from_fn(|l| f32::from_bits(us[l])).to_bits();
+            let va = A::from_fn(|l| f32::from_bits(vs[l])).to_bits();
+            let vb = B::from_fn(|l| f32::from_bits(vs[l])).to_bits();
+
+            same(xa + ya, xb + yb, "add");
+            same(xa - ya, xb - yb, "sub");
+            same(xa * ya, xb * yb, "mul");
+            same(xa / ya, xb / yb, "div");
+            same(-xa, -xb, "neg");
+            same(xa.abs(), xb.abs(), "abs");
+            same(xa.min(ya), xb.min(yb), "min");
+            same(xa.max(ya), xb.max(yb), "max");
+            same(xa.sqrt(), xb.sqrt(), "sqrt");
+            same(xa.floor(), xb.floor(), "floor");
+            same_u(xa.floor_to_u(), xb.floor_to_u(), "floor_to_u");
+            same(xa.clamp(-1.0, 2.0), xb.clamp(-1.0, 2.0), "clamp");
+            same(xa.powf(2.2), xb.powf(2.2), "powf");
+            let (la, lb) = (xa.lt(ya), xb.lt(yb));
+            let (ea, eb) = (xa.le(ya), xb.le(yb));
+            same(ones::<A>(la), ones::<B>(lb), "lt");
+            same(ones::<A>(ea), ones::<B>(eb), "le");
+            same(ones::<A>(la & !ea), ones::<B>(lb & !eb), "mask and, not");
+            same(
+                ones::<A>(la | ua.eq(va)),
+                ones::<B>(lb | ub.eq(vb)),
+                "mask or, eq",
+            );
+            assert_eq!(la.any(), lb.any(), "any");
+            assert_eq!((!ea).any(), (!eb).any(), "any of not");
+            assert_eq!(ua.is_uniform(), ub.is_uniform(), "is_uniform");
+            same(A::select(la, xa, ya), B::select(lb, xb, yb), "select");
+            same(A::gather(&table, ua), B::gather(&table, ub), "gather");
+            same(
+                A::lookup16(&table16, ua),
+                B::lookup16(&table16, ub),
+                "lookup16",
+            );
+            same(ua.to_real_signed(), ub.to_real_signed(), "to_real_signed");
+            same(ua.unit_float(), ub.unit_float(), "unit_float");
+            same(
+                xa.negated_where(ua, 4),
+                xb.negated_where(ub, 4),
+                "negated_where",
+            );
+            same_u(ua.wadd(va), ub.wadd(vb), "wadd");
+            same_u(ua.wsub(va), ub.wsub(vb), "wsub");
+            same_u(ua.wmul(va), ub.wmul(vb), "wmul");
+            same_u(ua & va, ub & vb, "and");
+            same_u(ua | va, ub | vb, "or");
+            same_u(ua ^ va, ub ^ vb, "xor");
+            same_u(
+                A::U::select(la, ua, va),
+                B::U::select(lb, ub, vb),
+                "select_u",
+            );
+            same_u(
+                A::U::gather_u(&utable, ua),
+                B::U::gather_u(&utable, ub),
+                "gather_u",
+            );
+            for m in [0, 1, 3, 7, 256, 1000, u32::MAX] {
+                same_u(ua.rem_euclid(m), ub.rem_euclid(m), "rem_euclid");
             }
+            for k in 0..32 {
+                same_u(ua << k, ub << k, "shl");
+                same_u(ua >> k, ub >> k, "shr");
+                same_u(ua.rotl(k), ub.rotl(k), "rotl");
+            }
+            let mut oa = vec![0.0; n];
+            let mut ob = vec![0.0; n];
+            (xa * ya).store(&mut oa);
+            (xb * yb).store(&mut ob);
+            assert_eq!(
+                oa.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                ob.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                "store"
+            );
         }
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has AVX2 and FMA (checked just above).
-            unsafe { check() };
+        same(A::default(), B::default(), "default");
+        same(
+            A::U::default().to_real_signed(),
+            B::U::default().to_real_signed(),
+            "default u",
+        );
+    }
+
+    /// The AVX2 level's lane type against [`F32x8`], the AVX-512 level's against [`F32x16`].
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn intrinsic_lane_types_equal_the_array_types() {
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn avx2() {
+            intrinsics_agree::<Avx2F32, F32x8>();
+        }
+        #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512bw,avx512dq")]
+        unsafe fn avx512() {
+            intrinsics_agree::<Avx512F32, F32x16>();
+        }
+        let best = crate::dispatch::detected();
+        if best >= crate::dispatch::Level::Avx2 {
+            // SAFETY: the CPU has AVX2 and FMA (`detected()` checked them).
+            unsafe { avx2() };
+        }
+        if best >= crate::dispatch::Level::Avx512 {
+            // SAFETY: the CPU has every feature `avx512` enables (`detected()` checked them).
+            unsafe { avx512() };
         }
     }
 
