@@ -705,6 +705,9 @@ lane_types!(pub F32x16, U32x16, M32x16, WIDTH16, 64, floor_native);
 
 // The AVX2 and AVX-512 levels' lane types, written with `core::arch` intrinsics.
 #[cfg(target_arch = "x86_64")]
+#[macro_use]
+mod register;
+#[cfg(target_arch = "x86_64")]
 mod avx2;
 #[cfg(target_arch = "x86_64")]
 mod avx512;

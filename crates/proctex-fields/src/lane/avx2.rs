@@ -19,7 +19,7 @@
 use core::arch::x86_64::*;
 use core::ops::{Add, BitAnd, BitOr, BitXor, Div, Mul, Neg, Not, Shl, Shr, Sub};
 
-use super::{gen_array, rem_scalar, Mask, Real, Uint};
+use super::{Mask, Real, Uint};
 
 /// Eight `f32` lanes in a 256-bit register.
 #[derive(Clone, Copy, Debug)]
@@ -36,29 +36,8 @@ pub(crate) struct Avx2U32(__m256i);
 #[repr(transparent)]
 pub(crate) struct Avx2M32(__m256i);
 
-impl Avx2F32 {
-    /// The lanes as an array.
-    #[inline(always)]
-    fn to_array(self) -> [f32; 8] {
-        // SAFETY: same size, every bit pattern valid (module docs).
-        unsafe { core::mem::transmute::<__m256, [f32; 8]>(self.0) }
-    }
-}
-
-impl Avx2U32 {
-    /// The lanes as an array.
-    #[inline(always)]
-    fn to_array(self) -> [u32; 8] {
-        // SAFETY: same size, every bit pattern valid (module docs).
-        unsafe { core::mem::transmute::<__m256i, [u32; 8]>(self.0) }
-    }
-    /// A value from its lanes.
-    #[inline(always)]
-    fn from_array(a: [u32; 8]) -> Self {
-        // SAFETY: same size, every bit pattern valid (module docs).
-        Avx2U32(unsafe { core::mem::transmute::<[u32; 8], __m256i>(a) })
-    }
-}
+register_lanes!(Avx2F32(__m256), [f32; 8]);
+register_lanes!(Avx2U32(__m256i), [u32; 8]);
 
 /// A float comparison as a mask, written lane by lane: LLVM turns the eight scalar
 /// comparisons into one vector `fcmp`, which its optimiser can negate and combine with the
@@ -70,45 +49,15 @@ fn compare(mut f: impl FnMut(usize) -> bool) -> Avx2M32 {
     Avx2M32(Avx2U32::from_array(r).0)
 }
 
-// `Default` writes zeros through memory: no instruction of the level is needed for it.
-impl Default for Avx2F32 {
-    #[inline(always)]
-    fn default() -> Self {
-        // SAFETY: all zeros is a valid `__m256`.
-        Avx2F32(unsafe { core::mem::zeroed() })
-    }
-}
-impl Default for Avx2U32 {
-    #[inline(always)]
-    fn default() -> Self {
-        // SAFETY: all zeros is a valid `__m256i`.
-        Avx2U32(unsafe { core::mem::zeroed() })
-    }
-}
-
-/// One binary operator implemented by one intrinsic (see the module's safety note).
-macro_rules! binary {
-    ($ty:ident, $tr:ident, $f:ident, $intr:ident) => {
-        impl $tr for $ty {
-            type Output = Self;
-            #[inline(always)]
-            fn $f(self, o: Self) -> Self {
-                // SAFETY: AVX2 is present (module docs).
-                $ty(unsafe { $intr(self.0, o.0) })
-            }
-        }
-    };
-}
-
-binary!(Avx2F32, Add, add, _mm256_add_ps);
-binary!(Avx2F32, Sub, sub, _mm256_sub_ps);
-binary!(Avx2F32, Mul, mul, _mm256_mul_ps);
-binary!(Avx2F32, Div, div, _mm256_div_ps);
-binary!(Avx2U32, BitAnd, bitand, _mm256_and_si256);
-binary!(Avx2U32, BitOr, bitor, _mm256_or_si256);
-binary!(Avx2U32, BitXor, bitxor, _mm256_xor_si256);
-binary!(Avx2M32, BitAnd, bitand, _mm256_and_si256);
-binary!(Avx2M32, BitOr, bitor, _mm256_or_si256);
+binary_intrinsic!(Avx2F32, Add, add, _mm256_add_ps);
+binary_intrinsic!(Avx2F32, Sub, sub, _mm256_sub_ps);
+binary_intrinsic!(Avx2F32, Mul, mul, _mm256_mul_ps);
+binary_intrinsic!(Avx2F32, Div, div, _mm256_div_ps);
+binary_intrinsic!(Avx2U32, BitAnd, bitand, _mm256_and_si256);
+binary_intrinsic!(Avx2U32, BitOr, bitor, _mm256_or_si256);
+binary_intrinsic!(Avx2U32, BitXor, bitxor, _mm256_xor_si256);
+binary_intrinsic!(Avx2M32, BitAnd, bitand, _mm256_and_si256);
+binary_intrinsic!(Avx2M32, BitOr, bitor, _mm256_or_si256);
 
 impl Neg for Avx2F32 {
     type Output = Self;
@@ -164,19 +113,11 @@ impl Real for Avx2F32 {
     type U = Avx2U32;
     type M = Avx2M32;
     const LANES: usize = 8;
+    real_by_lanes!(8);
     #[inline(always)]
     fn splat(v: f32) -> Self {
         // SAFETY: AVX2 is present (module docs).
         Avx2F32(unsafe { _mm256_set1_ps(v) })
-    }
-    #[inline(always)]
-    fn lane(self, i: usize) -> f32 {
-        self.to_array()[i]
-    }
-    #[inline(always)]
-    fn from_fn(f: impl FnMut(usize) -> f32) -> Self {
-        // SAFETY: same size, every bit pattern valid (module docs).
-        Avx2F32(unsafe { core::mem::transmute::<[f32; 8], __m256>(gen_array(f)) })
     }
     #[inline(always)]
     fn floor(self) -> Self {
@@ -248,21 +189,6 @@ impl Real for Avx2F32 {
         Avx2F32(unsafe { _mm256_blendv_ps(b.0, a.0, _mm256_castsi256_ps(m.0)) })
     }
     #[inline(always)]
-    fn gather(table: &[f32], idx: Avx2U32) -> Self {
-        // Eight scalar loads: on the AMD cores measured, faster than `vgatherdps`.
-        assert!(table.len().is_power_of_two(), "gather table length");
-        let m = table.len() - 1;
-        let i = idx.to_array();
-        let mut r = [0.0f32; 8];
-        // SAFETY: `table.len()` is a power of two (asserted above), so `i & m < len`.
-        lanes!(
-            l < 8,
-            r[l] = unsafe { *table.get_unchecked(i[l] as usize & m) }
-        );
-        // SAFETY: same size, every bit pattern valid (module docs).
-        Avx2F32(unsafe { core::mem::transmute::<[f32; 8], __m256>(r) })
-    }
-    #[inline(always)]
     fn lookup16(table: &[f32; 16], idx: Avx2U32) -> Self {
         // Two 8-entry register permutes (`vpermps` reads the low three index bits) and a
         // blend on bit 3: FastNoise2's way of reading a 16-entry table at AVX2.
@@ -290,24 +216,16 @@ impl Real for Avx2F32 {
         // SAFETY: AVX2 is present (module docs); `s` has room for eight floats.
         unsafe { _mm256_storeu_ps(s.as_mut_ptr(), self.0) }
     }
-    #[inline(always)]
-    fn powf(self, e: f32) -> Self {
-        let a = self.to_array();
-        Self::from_fn(|i| libm::powf(a[i], e))
-    }
 }
 
 impl Uint for Avx2U32 {
     type M = Avx2M32;
     type R = Avx2F32;
+    uint_by_lanes!(8);
     #[inline(always)]
     fn splat(v: u32) -> Self {
         // SAFETY: AVX2 is present (module docs).
         Avx2U32(unsafe { _mm256_set1_epi32(v as i32) })
-    }
-    #[inline(always)]
-    fn lane(self, i: usize) -> u32 {
-        self.to_array()[i]
     }
     #[inline(always)]
     fn wadd(self, o: Self) -> Self {
@@ -368,26 +286,6 @@ impl Uint for Avx2U32 {
     fn eq(self, o: Self) -> Avx2M32 {
         // SAFETY: AVX2 is present (module docs).
         Avx2M32(unsafe { _mm256_cmpeq_epi32(self.0, o.0) })
-    }
-    #[inline(always)]
-    fn gather_u(table: &[u32], idx: Self) -> Self {
-        assert!(table.len().is_power_of_two(), "gather table length");
-        let m = table.len() - 1;
-        let i = idx.to_array();
-        let mut r = [0u32; 8];
-        // SAFETY: `table.len()` is a power of two (asserted above), so `i & m < len`.
-        lanes!(
-            l < 8,
-            r[l] = unsafe { *table.get_unchecked(i[l] as usize & m) }
-        );
-        Avx2U32::from_array(r)
-    }
-    #[inline(always)]
-    fn rem_euclid(self, m: u32) -> Self {
-        let a = self.to_array();
-        let mut r = [0u32; 8];
-        lanes!(l < 8, r[l] = rem_scalar(a[l], m));
-        Avx2U32::from_array(r)
     }
     #[inline(always)]
     fn select(m: Avx2M32, a: Self, b: Self) -> Self {

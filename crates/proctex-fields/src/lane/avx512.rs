@@ -19,7 +19,7 @@
 use core::arch::x86_64::*;
 use core::ops::{Add, BitAnd, BitOr, BitXor, Div, Mul, Neg, Not, Shl, Shr, Sub};
 
-use super::{gen_array, rem_scalar, Mask, Real, Uint};
+use super::{Mask, Real, Uint};
 
 /// Sixteen `f32` lanes in a 512-bit register.
 #[derive(Clone, Copy, Debug)]
@@ -36,29 +36,8 @@ pub(crate) struct Avx512U32(__m512i);
 #[repr(transparent)]
 pub(crate) struct Avx512M32(__mmask16);
 
-impl Avx512F32 {
-    /// The lanes as an array.
-    #[inline(always)]
-    fn to_array(self) -> [f32; 16] {
-        // SAFETY: same size, every bit pattern valid (module docs).
-        unsafe { core::mem::transmute::<__m512, [f32; 16]>(self.0) }
-    }
-}
-
-impl Avx512U32 {
-    /// The lanes as an array.
-    #[inline(always)]
-    fn to_array(self) -> [u32; 16] {
-        // SAFETY: same size, every bit pattern valid (module docs).
-        unsafe { core::mem::transmute::<__m512i, [u32; 16]>(self.0) }
-    }
-    /// A value from its lanes.
-    #[inline(always)]
-    fn from_array(a: [u32; 16]) -> Self {
-        // SAFETY: same size, every bit pattern valid (module docs).
-        Avx512U32(unsafe { core::mem::transmute::<[u32; 16], __m512i>(a) })
-    }
-}
+register_lanes!(Avx512F32(__m512), [f32; 16]);
+register_lanes!(Avx512U32(__m512i), [u32; 16]);
 
 /// A float comparison as a mask, written lane by lane: LLVM turns the sixteen scalar
 /// comparisons into one vector `fcmp`, which its optimiser can negate and combine with the
@@ -71,43 +50,13 @@ fn compare(mut f: impl FnMut(usize) -> bool) -> Avx512M32 {
     Avx512M32(unsafe { _mm512_movepi32_mask(Avx512U32::from_array(r).0) })
 }
 
-// `Default` writes zeros through memory: no instruction of the level is needed for it.
-impl Default for Avx512F32 {
-    #[inline(always)]
-    fn default() -> Self {
-        // SAFETY: all zeros is a valid `__m512`.
-        Avx512F32(unsafe { core::mem::zeroed() })
-    }
-}
-impl Default for Avx512U32 {
-    #[inline(always)]
-    fn default() -> Self {
-        // SAFETY: all zeros is a valid `__m512i`.
-        Avx512U32(unsafe { core::mem::zeroed() })
-    }
-}
-
-/// One binary operator implemented by one intrinsic (see the module's safety note).
-macro_rules! binary {
-    ($ty:ident, $tr:ident, $f:ident, $intr:ident) => {
-        impl $tr for $ty {
-            type Output = Self;
-            #[inline(always)]
-            fn $f(self, o: Self) -> Self {
-                // SAFETY: AVX-512 F is present (module docs).
-                $ty(unsafe { $intr(self.0, o.0) })
-            }
-        }
-    };
-}
-
-binary!(Avx512F32, Add, add, _mm512_add_ps);
-binary!(Avx512F32, Sub, sub, _mm512_sub_ps);
-binary!(Avx512F32, Mul, mul, _mm512_mul_ps);
-binary!(Avx512F32, Div, div, _mm512_div_ps);
-binary!(Avx512U32, BitAnd, bitand, _mm512_and_si512);
-binary!(Avx512U32, BitOr, bitor, _mm512_or_si512);
-binary!(Avx512U32, BitXor, bitxor, _mm512_xor_si512);
+binary_intrinsic!(Avx512F32, Add, add, _mm512_add_ps);
+binary_intrinsic!(Avx512F32, Sub, sub, _mm512_sub_ps);
+binary_intrinsic!(Avx512F32, Mul, mul, _mm512_mul_ps);
+binary_intrinsic!(Avx512F32, Div, div, _mm512_div_ps);
+binary_intrinsic!(Avx512U32, BitAnd, bitand, _mm512_and_si512);
+binary_intrinsic!(Avx512U32, BitOr, bitor, _mm512_or_si512);
+binary_intrinsic!(Avx512U32, BitXor, bitxor, _mm512_xor_si512);
 
 impl BitAnd for Avx512M32 {
     type Output = Self;
@@ -180,20 +129,12 @@ impl Real for Avx512F32 {
     type U = Avx512U32;
     type M = Avx512M32;
     const LANES: usize = 16;
+    real_by_lanes!(16);
     const TABLE16: bool = true;
     #[inline(always)]
     fn splat(v: f32) -> Self {
         // SAFETY: AVX-512 F is present (module docs).
         Avx512F32(unsafe { _mm512_set1_ps(v) })
-    }
-    #[inline(always)]
-    fn lane(self, i: usize) -> f32 {
-        self.to_array()[i]
-    }
-    #[inline(always)]
-    fn from_fn(f: impl FnMut(usize) -> f32) -> Self {
-        // SAFETY: same size, every bit pattern valid (module docs).
-        Avx512F32(unsafe { core::mem::transmute::<[f32; 16], __m512>(gen_array(f)) })
     }
     #[inline(always)]
     fn floor(self) -> Self {
@@ -271,21 +212,6 @@ impl Real for Avx512F32 {
         Avx512F32(unsafe { _mm512_mask_blend_ps(m.0, b.0, a.0) })
     }
     #[inline(always)]
-    fn gather(table: &[f32], idx: Avx512U32) -> Self {
-        // Sixteen scalar loads, as the array form's.
-        assert!(table.len().is_power_of_two(), "gather table length");
-        let m = table.len() - 1;
-        let i = idx.to_array();
-        let mut r = [0.0f32; 16];
-        // SAFETY: `table.len()` is a power of two (asserted above), so `i & m < len`.
-        lanes!(
-            l < 16,
-            r[l] = unsafe { *table.get_unchecked(i[l] as usize & m) }
-        );
-        // SAFETY: same size, every bit pattern valid (module docs).
-        Avx512F32(unsafe { core::mem::transmute::<[f32; 16], __m512>(r) })
-    }
-    #[inline(always)]
     fn lookup16(table: &[f32; 16], idx: Avx512U32) -> Self {
         // SAFETY: AVX-512 F is present (module docs); the load reads the 16 floats of
         // `table`.
@@ -306,24 +232,16 @@ impl Real for Avx512F32 {
         // SAFETY: AVX-512 F is present (module docs); `s` has room for sixteen floats.
         unsafe { _mm512_storeu_ps(s.as_mut_ptr(), self.0) }
     }
-    #[inline(always)]
-    fn powf(self, e: f32) -> Self {
-        let a = self.to_array();
-        Self::from_fn(|i| libm::powf(a[i], e))
-    }
 }
 
 impl Uint for Avx512U32 {
     type M = Avx512M32;
     type R = Avx512F32;
+    uint_by_lanes!(16);
     #[inline(always)]
     fn splat(v: u32) -> Self {
         // SAFETY: AVX-512 F is present (module docs).
         Avx512U32(unsafe { _mm512_set1_epi32(v as i32) })
-    }
-    #[inline(always)]
-    fn lane(self, i: usize) -> u32 {
-        self.to_array()[i]
     }
     #[inline(always)]
     fn wadd(self, o: Self) -> Self {
@@ -357,26 +275,6 @@ impl Uint for Avx512U32 {
     fn eq(self, o: Self) -> Avx512M32 {
         // SAFETY: AVX-512 F is present (module docs).
         Avx512M32(unsafe { _mm512_cmpeq_epi32_mask(self.0, o.0) })
-    }
-    #[inline(always)]
-    fn gather_u(table: &[u32], idx: Self) -> Self {
-        assert!(table.len().is_power_of_two(), "gather table length");
-        let m = table.len() - 1;
-        let i = idx.to_array();
-        let mut r = [0u32; 16];
-        // SAFETY: `table.len()` is a power of two (asserted above), so `i & m < len`.
-        lanes!(
-            l < 16,
-            r[l] = unsafe { *table.get_unchecked(i[l] as usize & m) }
-        );
-        Avx512U32::from_array(r)
-    }
-    #[inline(always)]
-    fn rem_euclid(self, m: u32) -> Self {
-        let a = self.to_array();
-        let mut r = [0u32; 16];
-        lanes!(l < 16, r[l] = rem_scalar(a[l], m));
-        Avx512U32::from_array(r)
     }
     #[inline(always)]
     fn select(m: Avx512M32, a: Self, b: Self) -> Self {
