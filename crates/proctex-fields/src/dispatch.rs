@@ -4,9 +4,11 @@
 //! [`run_kernel`](crate::field::run_kernel) instantiates the same generic code three times
 //! (the `Kernel::run_portable`, `run_avx2` and `run_avx512` loops): once for the baseline
 //! target, once inside a `#[target_feature(enable = "avx2,fma")]` function and once inside an
-//! AVX-512 one (`avx512f,avx512vl,avx512bw,avx512dq`), where the compiler turns
-//! the eight-lane array operations into 256-bit instructions; the AVX-512 one runs sixteen
-//! lanes ([`F32x16`](crate::lane::F32x16)) in 512-bit registers. The CPU is checked once
+//! AVX-512 one (`avx512f,avx512vl,avx512bw,avx512dq`). The baseline runs the eight-lane
+//! array type [`F32x8`](crate::lane::F32x8), which the compiler vectorises for the target; the
+//! AVX2 level runs a crate-private eight-lane type on 256-bit intrinsics and the AVX-512
+//! level a sixteen-lane one on 512-bit intrinsics with mask registers (same bits as
+//! [`F32x16`](crate::lane::F32x16)). The CPU is checked once
 //! (`is_x86_feature_detected!`) and the best compiled level is used ([`preferred`]).
 //!
 //! Both levels perform the same IEEE-754 operations in the same order — Rust never fuses
@@ -65,8 +67,7 @@ static PREFERRED: AtomicU8 = AtomicU8::new(u8::MAX);
 /// level, lowered by the environment variable `PROCTEX_LEVEL` (`portable`, `avx2` or
 /// `avx512`, read once) when it is set — for benchmarking one level against another.
 ///
-/// At the AVX-512 level the kernels run sixteen lanes at a time ([`F32x16`](crate::lane::F32x16),
-/// 512-bit registers); that build is faster than the eight-lane AVX2 one on the
+/// At the AVX-512 level the kernels run sixteen lanes at a time (512-bit registers); that build is faster than the eight-lane AVX2 one on the
 /// development machine (README, Speed). Every level gives the same bits, so this choice
 /// never changes an output.
 #[must_use]

@@ -4,7 +4,8 @@
 //! `t` of equal length — into an output slice. The per-point [`Field::eval`] is a
 //! convenience built on the same code. Pure kernels implement [`Kernel`], a lane-generic
 //! function of one point; [`run_kernel`] drives a kernel over a block eight lanes at a time
-//! with [`F32x8`] (sixteen with [`F32x16`](crate::lane::F32x16) at the AVX-512 level), padding the tail so every
+//! with [`F32x8`] (eight or sixteen lanes of the level's own register types at AVX2 and
+//! AVX-512, the same bits), padding the tail so every
 //! point goes through exactly the same code, and every kernel is a [`Field`] through a
 //! blanket implementation.
 
