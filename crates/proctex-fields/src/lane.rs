@@ -720,6 +720,7 @@ pub(crate) use avx512::Avx512F32;
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "x86_64")]
     /// `a` and `b` hold the same bits in every lane.
     #[track_caller]
     fn same<A: Real, B: Real>(a: A, b: B, what: &str) {
@@ -730,12 +731,14 @@ mod tests {
         }
     }
 
+    #[cfg(target_arch = "x86_64")]
     /// [`same`] for integer lanes.
     #[track_caller]
     fn same_u<A: Uint, B: Uint>(a: A, b: B, what: &str) {
         same(A::R::from_bits(a), B::R::from_bits(b), what);
     }
 
+    #[cfg(target_arch = "x86_64")]
     /// A mask as ones and zeros.
     fn ones<A: Real>(m: A::M) -> A {
         A::select(m, A::one(), A::zero())
@@ -745,6 +748,7 @@ mod tests {
     /// `B` of the same width, on values that include the edge cases (NaN, ±∞, ±0, 2²³ ± ½,
     /// the `i32` range's ends) and index patterns of every shape. Inlined into the callers'
     /// `#[target_feature]` functions.
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn intrinsics_agree<A: Real, B: Real>() {
         let special = [

@@ -289,8 +289,8 @@ impl Uint for Avx2U32 {
     }
     #[inline(always)]
     fn select(m: Avx2M32, a: Self, b: Self) -> Self {
-        // The float blend on the mask's sign bits (a mask lane is all ones or all zeros):
-        // on the AMD cores measured it issues on two ports, the byte blend on one.
+        // The float blend on the mask's sign bits (a mask lane is all ones or all zeros),
+        // as LLVM compiled the array form's integer selects (not the byte blend).
         // SAFETY: AVX2 is present (module docs).
         Avx2U32(unsafe {
             _mm256_castps_si256(_mm256_blendv_ps(
