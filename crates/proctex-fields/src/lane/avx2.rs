@@ -173,16 +173,6 @@ impl Real for Avx2F32 {
         Avx2F32(unsafe { _mm256_sqrt_ps(self.0) })
     }
     #[inline(always)]
-    fn lt(self, o: Self) -> Avx2M32 {
-        let (a, b) = (self.to_array(), o.to_array());
-        compare(|l| a[l] < b[l])
-    }
-    #[inline(always)]
-    fn le(self, o: Self) -> Avx2M32 {
-        let (a, b) = (self.to_array(), o.to_array());
-        compare(|l| a[l] <= b[l])
-    }
-    #[inline(always)]
     fn select(m: Avx2M32, a: Self, b: Self) -> Self {
         // The blend reads each mask lane's sign bit; a mask lane is all ones or all zeros.
         // SAFETY: AVX2 is present (module docs).

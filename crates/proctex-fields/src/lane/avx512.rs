@@ -196,16 +196,6 @@ impl Real for Avx512F32 {
         Avx512F32(unsafe { _mm512_sqrt_ps(self.0) })
     }
     #[inline(always)]
-    fn lt(self, o: Self) -> Avx512M32 {
-        let (a, b) = (self.to_array(), o.to_array());
-        compare(|l| a[l] < b[l])
-    }
-    #[inline(always)]
-    fn le(self, o: Self) -> Avx512M32 {
-        let (a, b) = (self.to_array(), o.to_array());
-        compare(|l| a[l] <= b[l])
-    }
-    #[inline(always)]
     fn select(m: Avx512M32, a: Self, b: Self) -> Self {
         // The blend takes its second operand where the mask bit is set.
         // SAFETY: AVX-512 F is present (module docs).

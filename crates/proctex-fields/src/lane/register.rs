@@ -33,10 +33,21 @@ macro_rules! register_lanes {
 }
 
 /// `Real` methods that go through the lanes (inside `impl Real for …`): `lane`, `from_fn`,
-/// `gather` (one scalar load per lane: on the AMD cores measured, faster than
-/// `vgatherdps`) and `powf` (`libm` per lane).
+/// `lt` and `le` (through the invoking module's `compare`, which turns per-lane results
+/// into the level's mask), `gather` (one scalar load per lane: on the AMD cores measured,
+/// faster than `vgatherdps`) and `powf` (`libm` per lane).
 macro_rules! real_by_lanes {
     ($n:expr) => {
+        #[inline(always)]
+        fn lt(self, o: Self) -> Self::M {
+            let (a, b) = (self.to_array(), o.to_array());
+            compare(|l| a[l] < b[l])
+        }
+        #[inline(always)]
+        fn le(self, o: Self) -> Self::M {
+            let (a, b) = (self.to_array(), o.to_array());
+            compare(|l| a[l] <= b[l])
+        }
         #[inline(always)]
         fn lane(self, i: usize) -> f32 {
             self.to_array()[i]
