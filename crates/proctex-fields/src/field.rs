@@ -10,6 +10,7 @@
 //! blanket implementation.
 
 use crate::dispatch::Level;
+use crate::fractal::OctaveSum;
 use crate::lane::{F32x8, Real};
 
 /// A structure-of-arrays block of points. All four slices have the same length.
@@ -114,6 +115,15 @@ pub trait Field: Send + Sync {
         self.eval_block(Points::new(&[x], &[y], &[z], &[t]), &mut out);
         out[0]
     }
+
+    /// The fractal sum `sum` of this field over a block into `out`, the same bits as
+    /// [`Fractal`](crate::fractal::Fractal) of it — for a field that has one compiled (the
+    /// lattice noises of this crate, [`Kernel::octave_sum_at`]); returns `false`, writing
+    /// nothing, for any other. An empty block asks whether the field has one.
+    fn octave_sum_block(&self, sum: OctaveSum<'_>, p: Points<'_>, out: &mut [f32]) -> bool {
+        let _ = (sum, p, out);
+        false
+    }
 }
 
 /// A pure noise or pattern kernel: one generic function of a point, for any lane type.
@@ -161,6 +171,31 @@ pub trait Kernel: Send + Sync {
         Self: Sized,
     {
         point_through_block(self, p)
+    }
+
+    /// The fractal sum `sum` of this kernel over a block at `level`: what
+    /// [`Fractal`](crate::fractal::Fractal)`<Self>` evaluates (the octaves in registers, the
+    /// kernel's specialisation picked once per block).
+    ///
+    /// The default is a generic instance, compiled where it is used; the lattice noises of
+    /// this crate (seed-form and improved Perlin, simplex, value noise) override it like
+    /// [`Kernel::eval_block_at`], so a fractal sum of one of them is compiled once, here.
+    fn octave_sum_at(&self, sum: OctaveSum<'_>, level: Level, p: Points<'_>, out: &mut [f32])
+    where
+        Self: Sized,
+    {
+        crate::fractal::octave_sum_block(self, sum, level, p, out);
+    }
+
+    /// [`Kernel::octave_sum_at`] at the preferred level where it is compiled in this crate
+    /// (returns `true`); `false`, writing nothing, for any other kernel — what
+    /// [`Field::octave_sum_block`] asks.
+    fn compiled_octave_sum(&self, sum: OctaveSum<'_>, p: Points<'_>, out: &mut [f32]) -> bool
+    where
+        Self: Sized,
+    {
+        let _ = (sum, p, out);
+        false
     }
 
     /// The block loop at the baseline level ([`run_lanes_at`] calls it).
@@ -354,5 +389,8 @@ impl<K: Kernel> Field for K {
     }
     fn eval(&self, x: f32, y: f32, z: f32, t: f32) -> f32 {
         self.eval_point([x, y, z, t])
+    }
+    fn octave_sum_block(&self, sum: OctaveSum<'_>, p: Points<'_>, out: &mut [f32]) -> bool {
+        self.compiled_octave_sum(sum, p, out)
     }
 }

@@ -72,7 +72,8 @@
 //! node = "noise"
 //! ```
 
-use crate::field::{Kernel, KernelVisitor};
+use crate::dispatch::Level;
+use crate::field::{BlockAt, Kernel, KernelVisitor, Points};
 use crate::gradient::GradientKernel;
 use crate::lane::Real;
 
@@ -414,6 +415,19 @@ impl<K: Kernel> Kernel for Fractal<K> {
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         fractal_sum(&self.source, self.kind, &self.octaves, p)
     }
+    /// The source's [`Kernel::octave_sum_at`]: compiled in this crate for its lattice
+    /// noises, so a `Fractal` of one of them costs no new instance where it is used.
+    fn eval_block_at(&self, level: Level, p: Points<'_>, out: &mut [f32]) {
+        self.source.octave_sum_at(
+            OctaveSum {
+                kind: self.kind,
+                octaves: &self.octaves,
+            },
+            level,
+            p,
+            out,
+        );
+    }
     /// The sum rebuilt over the source's specialised kernel ([`Kernel::specialised`]), so a
     /// fractal of a kernel family runs that family's small per-configuration loop.
     fn specialised<V: KernelVisitor>(&self, v: V) -> V::Output {
@@ -426,10 +440,102 @@ impl<K: Kernel> Kernel for Fractal<K> {
 }
 
 /// Visitor that wraps the kernel it is given in a fractal sum and passes that on to `v`.
-struct Over<'a, V> {
+/// A fractal sum to evaluate over a kernel: how the octaves combine and their schedule
+/// (each octave's point is `frequency · p + drift`). [`Fractal`] holds one; the graph
+/// evaluator builds one for a `fractal` node whose source is a single lattice noise.
+#[derive(Clone, Copy, Debug)]
+pub struct OctaveSum<'a> {
+    /// How the octaves combine.
+    pub kind: FractalKind,
+    /// The octave schedule.
+    pub octaves: &'a [Octave],
+}
+
+/// [`Kernel::octave_sum_at`]'s body: the kernel's specialisation picked once, its octaves
+/// summed in registers, over the block at `level`.
+pub(crate) fn octave_sum_block<K: Kernel>(
+    k: &K,
+    sum: OctaveSum<'_>,
+    level: Level,
+    p: Points<'_>,
+    out: &mut [f32],
+) {
+    k.specialised(Over::block(sum, level, p, out));
+}
+
+/// A fractal sum computed octave by octave: each octave's points (`frequency · p + drift`,
+/// as in the fused loop), the source's own compiled block evaluation at the visitor's
+/// level, and the octaves combined per point ([`FractalState`]) — the same operations in
+/// the same order as the fused loop, so the same bits, for one pass over memory per
+/// octave. For the configurations whose fused loop is not worth its compile time.
+pub(crate) fn octave_by_octave<K: Kernel>(k: &K, sum: Over<'_, BlockAt<'_, '_>>) {
+    const CHUNK: usize = 256;
+    let Over { kind, octaves, v } = sum;
+    let BlockAt { level, points, out } = v;
+    let n = points.len();
+    let axes = [points.x, points.y, points.z, points.t];
+    let mut q = [[0.0f32; CHUNK]; 4];
+    let mut value = [0.0f32; CHUNK];
+    let mut start = 0;
+    while start < n {
+        let m = (n - start).min(CHUNK);
+        let mut states = [FractalState::<f32>::new(); CHUNK];
+        for o in octaves {
+            octave_points(o, axes, start, &mut q, m);
+            let [x, y, z, t] = &q;
+            k.eval_block_at(
+                level,
+                Points::new(&x[..m], &y[..m], &z[..m], &t[..m]),
+                &mut value[..m],
+            );
+            for (st, &v) in states.iter_mut().zip(&value[..m]) {
+                st.step(kind, o, v);
+            }
+        }
+        for (o, st) in out[start..start + m].iter_mut().zip(states) {
+            *o = st.finish();
+        }
+        start += m;
+    }
+}
+
+/// Octave `o`'s points of the `m` points from `start` of `axes` into `q`, as
+/// [`octave_point`] computes them.
+fn octave_points<const N: usize>(
+    o: &Octave,
+    axes: [&[f32]; 4],
+    start: usize,
+    q: &mut [[f32; N]; 4],
+    m: usize,
+) {
+    for (a, qa) in q.iter_mut().enumerate() {
+        for (d, &s) in qa[..m].iter_mut().zip(&axes[a][start..start + m]) {
+            *d = s * o.frequency + o.drift[a];
+        }
+    }
+}
+
+/// The visitor that sums octaves of the kernel it visits and hands the sum to `v`.
+pub(crate) struct Over<'a, V> {
     kind: FractalKind,
     octaves: &'a [Octave],
     v: V,
+}
+
+impl<'a, 'p, 'o> Over<'a, BlockAt<'p, 'o>> {
+    /// Evaluates the sum over a block at `level`.
+    pub(crate) fn block(
+        sum: OctaveSum<'a>,
+        level: Level,
+        points: Points<'p>,
+        out: &'o mut [f32],
+    ) -> Self {
+        Over {
+            kind: sum.kind,
+            octaves: sum.octaves,
+            v: BlockAt { level, points, out },
+        }
+    }
 }
 
 impl<V: KernelVisitor> KernelVisitor for Over<'_, V> {
@@ -458,7 +564,59 @@ impl<K: Kernel> Kernel for SumOf<'_, K> {
     }
 }
 
+/// The gradient of a sum is computed octave by octave through the source's own
+/// [`GradientKernel::eval_grad`] and [`GradientKernel::eval_grad_block`] (compiled in this
+/// crate for its kernels), the octaves combined per point: the same operations, in the
+/// same order, as [`GradientKernel::eval_grad_lanes`] over the octaves, so the same bits,
+/// without compiling the source's gradient again inside a loop of octaves where it is used.
 impl<K: GradientKernel> GradientKernel for Fractal<K> {
+    fn eval_grad(&self, p: [f32; 4]) -> (f32, [f32; 4]) {
+        let mut state = FractalGradState::<f32>::new();
+        for o in &self.octaves {
+            let (v, g) = self.source.eval_grad(octave_point(p, o));
+            state.step(self.kind, o, v, g.map(|d| d * o.frequency));
+        }
+        state.finish()
+    }
+    fn eval_grad_block(&self, p: Points<'_>, value: &mut [f32], grad: [&mut [f32]; 4]) {
+        const CHUNK: usize = 256;
+        let n = p.len();
+        assert!(
+            value.len() == n && grad.iter().all(|g| g.len() == n),
+            "output length"
+        );
+        let axes = [p.x, p.y, p.z, p.t];
+        let [gx, gy, gz, gt] = grad;
+        let mut q = [[0.0f32; CHUNK]; 4];
+        let (mut v, mut g) = ([0.0f32; CHUNK], [[0.0f32; CHUNK]; 4]);
+        let mut start = 0;
+        while start < n {
+            let m = (n - start).min(CHUNK);
+            let mut states = [FractalGradState::<f32>::new(); CHUNK];
+            for o in &self.octaves {
+                octave_points(o, axes, start, &mut q, m);
+                let [x, y, z, t] = &q;
+                let [g0, g1, g2, g3] = &mut g;
+                self.source.eval_grad_block(
+                    Points::new(&x[..m], &y[..m], &z[..m], &t[..m]),
+                    &mut v[..m],
+                    [&mut g0[..m], &mut g1[..m], &mut g2[..m], &mut g3[..m]],
+                );
+                for (i, st) in states[..m].iter_mut().enumerate() {
+                    let d = [g[0][i], g[1][i], g[2][i], g[3][i]].map(|d| d * o.frequency);
+                    st.step(self.kind, o, v[i], d);
+                }
+            }
+            for (i, st) in states[..m].iter().enumerate() {
+                let (s, d) = st.finish();
+                value[start + i] = s;
+                for (out, d) in [&mut *gx, &mut *gy, &mut *gz, &mut *gt].into_iter().zip(d) {
+                    out[start + i] = d;
+                }
+            }
+            start += m;
+        }
+    }
     #[inline(always)]
     fn eval_grad_lanes<R: Real>(&self, p: [R; 4]) -> (R, [R; 4]) {
         let mut state = FractalGradState::new();

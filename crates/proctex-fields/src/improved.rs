@@ -539,6 +539,18 @@ impl ImprovedPerlin {
 
 impl Kernel for ImprovedPerlin {
     compiled_here!();
+    // The non-periodic forms fused; the periodic ones (a tileable graph's, not fused
+    // there) octave by octave, through the compiled kernels.
+    octave_sum_compiled_here!(|k, sum, level, p, out| {
+        let v = crate::fractal::Over::block(sum, level, p, out);
+        if k.period.is_periodic() {
+            crate::fractal::octave_by_octave(k, v);
+        } else if k.source == PermutationSource::Hashed {
+            k.by_dims::<_, true, false>(v);
+        } else {
+            k.by_dims::<_, false, false>(v);
+        }
+    });
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         self.eval_any::<R, false>(p).0

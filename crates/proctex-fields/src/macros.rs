@@ -29,6 +29,47 @@ macro_rules! compiled_here {
     };
 }
 
+/// [`compiled_here!`] for the fractal sums of a concrete kernel: its
+/// [`Kernel::octave_sum_at`] (compiled once in this crate) and
+/// [`Kernel::compiled_octave_sum`], which the graph evaluator reaches through
+/// [`Field::octave_sum_block`]. Without arguments the body is the fused loop over every
+/// specialisation at every level ([`octave_sum_block`]); a kernel that fuses only some of
+/// its configurations gives its own body as `|k, sum, level, p, out| …`.
+///
+/// [`Kernel::octave_sum_at`]: crate::field::Kernel::octave_sum_at
+/// [`Kernel::compiled_octave_sum`]: crate::field::Kernel::compiled_octave_sum
+/// [`Field::octave_sum_block`]: crate::field::Field::octave_sum_block
+/// [`octave_sum_block`]: crate::fractal::octave_sum_block
+macro_rules! octave_sum_compiled_here {
+    () => {
+        octave_sum_compiled_here!(|k, sum, level, p, out| {
+            $crate::fractal::octave_sum_block(k, sum, level, p, out)
+        });
+    };
+    (|$k:ident, $sum:ident, $level:ident, $p:ident, $out:ident| $body:block) => {
+        #[inline(never)]
+        fn octave_sum_at(
+            &self,
+            $sum: $crate::fractal::OctaveSum<'_>,
+            $level: $crate::dispatch::Level,
+            $p: $crate::field::Points<'_>,
+            $out: &mut [f32],
+        ) {
+            let $k = self;
+            $body
+        }
+        fn compiled_octave_sum(
+            &self,
+            sum: $crate::fractal::OctaveSum<'_>,
+            p: $crate::field::Points<'_>,
+            out: &mut [f32],
+        ) -> bool {
+            self.octave_sum_at(sum, $crate::dispatch::preferred(), p, out);
+            true
+        }
+    };
+}
+
 /// [`compiled_here!`] for a concrete kernel's `impl GradientKernel`: its
 /// [`GradientKernel::eval_grad`] and [`GradientKernel::eval_grad_block`].
 ///

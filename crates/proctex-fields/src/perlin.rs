@@ -253,6 +253,7 @@ impl Perlin {
 
 impl Kernel for Perlin {
     compiled_here!();
+    octave_sum_compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         self.eval_any::<R, false>(p).0

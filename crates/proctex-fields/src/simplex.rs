@@ -589,6 +589,16 @@ impl Simplex {
 
 impl Kernel for Simplex {
     compiled_here!();
+    // The non-periodic 2D and 3D sums fused; the periodic and 4D cases (the largest
+    // kernels, rarely summed) octave by octave, through the compiled kernels.
+    octave_sum_compiled_here!(|k, sum, level, p, out| {
+        let v = crate::fractal::Over::block(sum, level, p, out);
+        match k.case() {
+            0 => v.visit(&Spec::<0>(k)),
+            2 => v.visit(&Spec::<2>(k)),
+            _ => crate::fractal::octave_by_octave(k, v),
+        }
+    });
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         self.eval_any::<R, false>(p).0

@@ -286,6 +286,7 @@ fn value_at<R: Real, const D: usize>(seed: u32, c: [R::U; D]) -> R {
 
 impl Kernel for ValueNoise {
     compiled_here!();
+    octave_sum_compiled_here!();
     #[inline(always)]
     fn eval_lanes<R: Real>(&self, p: [R; 4]) -> R {
         self.eval_any::<R, false>(p).0

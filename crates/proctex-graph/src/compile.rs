@@ -7,8 +7,9 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
+use proctex_fields::fractal::{FractalKind, Octave, OctaveSum};
 use proctex_fields::hash::derive_seed;
-use proctex_fields::Field;
+use proctex_fields::{Field, Points};
 use proctex_textures::color::{parse_hex, Rgb};
 
 use crate::document::{Document, NodeDef, Value};
@@ -16,7 +17,7 @@ use crate::error::{ErrorKind, GraphError};
 use crate::limits::{self, estimate, figure, Budget};
 use crate::material::Role;
 use crate::program::{
-    Binary, Op, Program, PtReg, RampFilter, SharedField, Unary, ValReg, FIRST_FREE,
+    Binary, FusedOctaves, Op, Program, PtReg, RampFilter, SharedField, Unary, ValReg, FIRST_FREE,
 };
 use crate::registry::{self, DefaultValue, NodeSpec, ParamKind, RangeRule};
 use crate::validate::validate;
@@ -885,6 +886,78 @@ impl<'d> NodeCtx<'_, 'd> {
         }
         self.c.cost += 1.0;
         self.c.ops.push(op);
+    }
+
+    /// The number of operations emitted so far: where a fractal sum's octaves start, for
+    /// [`NodeCtx::fuse_octaves`].
+    #[must_use]
+    pub fn emitted(&self) -> usize {
+        self.c.ops.len()
+    }
+
+    /// Takes the operations emitted from `start` on as the [`FusedOctaves`] of a fractal
+    /// sum at `base`, when they are what a fractal of one lattice noise emits — per octave
+    /// `i`, a `ScaleShift` of `base` and the noise at its points giving `values[i]` — and
+    /// the noise has its own octave sum ([`Field::octave_sum_block`]). A tileable or
+    /// time-loop compile fits each octave's noise period to its points (the octaves' noises
+    /// then differ), so it is not fused; otherwise a node's noise depends on its parameters
+    /// and seed alone, and every octave's is the same. `None` leaves the operations in place.
+    pub fn fuse_octaves(
+        &mut self,
+        start: usize,
+        base: PtReg,
+        kind: FractalKind,
+        octaves: &[Octave],
+        values: &[u32],
+    ) -> Option<Box<FusedOctaves>> {
+        if self.tileable() || self.c.loop_time.is_some() {
+            return None;
+        }
+        let ops = self.c.ops.get(start..)?;
+        if ops.len() != 2 * octaves.len() || values.len() != octaves.len() || octaves.is_empty() {
+            return None;
+        }
+        let mut fused = Vec::with_capacity(octaves.len());
+        let mut field = None;
+        for ((pair, o), &v) in ops.chunks_exact(2).zip(octaves).zip(values) {
+            let [Op::ScaleShift {
+                src,
+                dst,
+                scale,
+                shift,
+            }, Op::Field {
+                pts,
+                dst: out,
+                field: f,
+            }] = pair
+            else {
+                return None;
+            };
+            if *src != base || pts != dst || *out != v {
+                return None;
+            }
+            fused.push(Octave {
+                frequency: *scale,
+                amplitude: o.amplitude,
+                drift: *shift,
+            });
+            field.get_or_insert_with(|| f.clone());
+        }
+        let field = field?;
+        let empty = Points::new(&[], &[], &[], &[]);
+        let sum = OctaveSum {
+            kind,
+            octaves: &fused,
+        };
+        if !field.0.octave_sum_block(sum, empty, &mut []) {
+            return None;
+        }
+        Some(Box::new(FusedOctaves {
+            field,
+            pts: base,
+            octaves: fused,
+            ops: self.c.ops.split_off(start),
+        }))
     }
 
     /// True when compiling for a tileable output ([`CompileOptions::tileable`]).

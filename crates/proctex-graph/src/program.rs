@@ -14,7 +14,7 @@
 
 use std::sync::Arc;
 
-use proctex_fields::fractal::{FractalKind, FractalState, Octave};
+use proctex_fields::fractal::{FractalKind, FractalState, Octave, OctaveSum};
 use proctex_fields::{Field, Points};
 use proctex_textures::color_ramp::ColorRamp;
 
@@ -217,6 +217,26 @@ impl std::fmt::Debug for SharedField {
     }
 }
 
+/// A fractal sum whose every octave is one lattice noise at its octave's points: the
+/// noise's own fractal sum ([`Field::octave_sum_block`]: the octaves summed in registers,
+/// one kernel call per block) gives the sum directly from the fractal's points. `ops` —
+/// each octave's points and noise, as compiled — run only where the octave values
+/// themselves are needed: under a footprint that fades an octave, and when the fades'
+/// means are measured. Both paths give the same bits (the same octave points, the same
+/// kernel, the same combination, lane by lane).
+#[derive(Clone, Debug)]
+pub struct FusedOctaves {
+    /// The noise.
+    pub field: SharedField,
+    /// The fractal's points.
+    pub pts: PtReg,
+    /// The octave schedule with the fractal's base frequency folded in (octave `i`'s
+    /// points are `frequency · p + drift`, exactly as its compiled `ScaleShift`).
+    pub octaves: Vec<Octave>,
+    /// The octaves' own operations.
+    pub ops: Vec<Op>,
+}
+
 /// One operation of a program.
 #[derive(Clone, Debug)]
 pub enum Op {
@@ -309,6 +329,9 @@ pub enum Op {
         kind: FractalKind,
         /// The fade of its octaves under a footprint (`None`: never faded).
         fade: Option<Fade>,
+        /// The sum as one fused kernel, when its source is a single lattice noise
+        /// ([`FusedOctaves`]); the octave values are then computed only when needed.
+        fused: Option<Box<FusedOctaves>>,
         /// Destination scalar register.
         dst: u32,
     },
@@ -415,10 +438,19 @@ impl Program {
         self.result.channels as usize
     }
 
-    /// Number of operations.
+    /// Number of operations, the octave operations of fused fractal sums included (what
+    /// runs under a footprint that fades them, and what the cost estimate counts).
     #[must_use]
     pub fn len(&self) -> usize {
-        self.ops.len()
+        fn count(ops: &[Op]) -> usize {
+            ops.iter()
+                .map(|op| match op {
+                    Op::Fractal { fused: Some(f), .. } => 1 + count(&f.ops),
+                    _ => 1,
+                })
+                .sum()
+        }
+        count(&self.ops)
     }
 
     /// True for a program with no operation.
@@ -524,7 +556,13 @@ impl Program {
         let zs: Vec<f32> = (0..BLOCK).map(|i| coord(2, i)).collect();
         let ts = [0.0f32; BLOCK];
         let mut regs = vec![0.0; self.registers as usize * BLOCK];
-        self.run(Points::new(&xs, &ys, &zs, &ts), None, &mut regs);
+        run_ops(
+            &self.ops,
+            Points::new(&xs, &ys, &zs, &ts),
+            None,
+            true,
+            &mut regs,
+        );
         for op in &mut self.ops {
             if let Op::Fractal {
                 values,
@@ -566,210 +604,396 @@ impl Program {
     }
 
     fn run(&self, p: Points<'_>, widths: Option<&[f32]>, regs: &mut [f32]) {
-        let n = p.len();
-        for op in &self.ops {
-            // Every op writes registers above all it reads (SSA order), so split there.
-            let first_dst = match op {
-                Op::Affine { dst, .. } | Op::ScaleShift { dst, .. } | Op::Displace { dst, .. } => {
-                    dst.0
+        run_ops(&self.ops, p, widths, false, regs);
+    }
+}
+
+/// True when a footprint of `widths` fades some octave of `fade` (an octave whose weight
+/// [`Fade::weight`] is below 1 at some point): `|w|·|cᵢ| ≤ max|w| · max|cᵢ|`, and the
+/// weight is 1 up to `FULL`, so one product decides the whole block.
+fn fades(fade: Option<&Fade>, widths: Option<&[f32]>) -> bool {
+    let (Some(f), Some(w)) = (fade, widths) else {
+        return false;
+    };
+    let c = f.cycles.iter().fold(0.0f32, |m, c| m.max(c.abs()));
+    let w = w.iter().fold(0.0f32, |m, w| m.max(w.abs()));
+    Fade::weight(w * c) != 1.0
+}
+
+/// Runs `ops` over the block. With `octaves`, every fused fractal sum computes its octave
+/// values too and combines them (what [`Program::measure_fades`] reads).
+fn run_ops(ops: &[Op], p: Points<'_>, widths: Option<&[f32]>, octaves: bool, regs: &mut [f32]) {
+    let n = p.len();
+    for op in ops {
+        // A fused fractal sum whose octave values are needed computes them first.
+        let by_octaves = match op {
+            Op::Fractal {
+                fused: Some(f),
+                fade,
+                ..
+            } => {
+                let needed = octaves || fades(fade.as_ref(), widths);
+                if needed {
+                    run_ops(&f.ops, p, widths, octaves, regs);
                 }
-                Op::Field { dst, .. }
-                | Op::Fractal { dst, .. }
-                | Op::Filtered { dst, .. }
-                | Op::Custom { dst, .. } => *dst,
-                Op::Const { dst, .. }
-                | Op::Map { dst, .. }
-                | Op::Zip { dst, .. }
-                | Op::Mix { dst, .. }
-                | Op::Ramp { dst, .. } => dst.base,
-            };
-            let (area, dst) = regs.split_at_mut(first_dst as usize * BLOCK);
-            let src = Sources {
-                input: p,
-                widths,
-                area,
-            };
-            let d = |k: usize| k * BLOCK..k * BLOCK + n;
-            match op {
-                Op::Affine { src: s, m, .. } => {
-                    let q = src.pts(*s, n);
-                    for (row, mr) in m.iter().enumerate() {
-                        let o = &mut dst[d(row)];
-                        for i in 0..n {
-                            o[i] = mr[0] * q.x[i]
-                                + mr[1] * q.y[i]
-                                + mr[2] * q.z[i]
-                                + mr[3] * q.t[i]
-                                + mr[4];
-                        }
+                needed
+            }
+            _ => true,
+        };
+        // Every op writes registers above all it reads (SSA order), so split there.
+        let first_dst = match op {
+            Op::Affine { dst, .. } | Op::ScaleShift { dst, .. } | Op::Displace { dst, .. } => dst.0,
+            Op::Field { dst, .. }
+            | Op::Fractal { dst, .. }
+            | Op::Filtered { dst, .. }
+            | Op::Custom { dst, .. } => *dst,
+            Op::Const { dst, .. }
+            | Op::Map { dst, .. }
+            | Op::Zip { dst, .. }
+            | Op::Mix { dst, .. }
+            | Op::Ramp { dst, .. } => dst.base,
+        };
+        let (area, dst) = regs.split_at_mut(first_dst as usize * BLOCK);
+        let src = Sources {
+            input: p,
+            widths,
+            area,
+        };
+        let d = |k: usize| k * BLOCK..k * BLOCK + n;
+        match op {
+            Op::Affine { src: s, m, .. } => {
+                let q = src.pts(*s, n);
+                for (row, mr) in m.iter().enumerate() {
+                    let o = &mut dst[d(row)];
+                    for i in 0..n {
+                        o[i] = mr[0] * q.x[i]
+                            + mr[1] * q.y[i]
+                            + mr[2] * q.z[i]
+                            + mr[3] * q.t[i]
+                            + mr[4];
                     }
                 }
-                Op::ScaleShift {
-                    src: s,
-                    scale,
-                    shift,
-                    ..
-                } => {
-                    let q = src.pts(*s, n);
-                    for (a, c) in [q.x, q.y, q.z, q.t].into_iter().enumerate() {
-                        let o = &mut dst[d(a)];
-                        for i in 0..n {
-                            o[i] = c[i] * *scale + shift[a];
-                        }
+            }
+            Op::ScaleShift {
+                src: s,
+                scale,
+                shift,
+                ..
+            } => {
+                let q = src.pts(*s, n);
+                for (a, c) in [q.x, q.y, q.z, q.t].into_iter().enumerate() {
+                    let o = &mut dst[d(a)];
+                    for i in 0..n {
+                        o[i] = c[i] * *scale + shift[a];
                     }
                 }
-                Op::Displace {
-                    src: s, by, scale, ..
-                } => {
-                    let q = src.pts(*s, n);
-                    for (a, c) in [q.x, q.y, q.z, q.t].into_iter().enumerate() {
-                        let o = &mut dst[d(a)];
-                        match by[a] {
-                            Some(r) => {
-                                let b = src.reg(r, n);
-                                for i in 0..n {
-                                    o[i] = c[i] + *scale * b[i];
-                                }
-                            }
-                            None => o.copy_from_slice(c),
-                        }
-                    }
-                }
-                Op::Field { pts: q, field, .. } => {
-                    field.0.eval_block(src.pts(*q, n), &mut dst[d(0)])
-                }
-                Op::Filtered {
-                    pts: q,
-                    fixed,
-                    varying,
-                    width,
-                    scale,
-                    ..
-                } => match widths {
-                    None => fixed.0.eval_block(src.pts(*q, n), &mut dst[d(0)]),
-                    Some(w) => {
-                        let mut box_side = [0.0f32; BLOCK];
-                        for (b, &w) in box_side.iter_mut().zip(w) {
-                            *b = width.hypot(scale * w);
-                        }
-                        varying.eval_widths(src.pts(*q, n), &box_side[..n], &mut dst[d(0)]);
-                    }
-                },
-                Op::Const { dst: v, value } => {
-                    for ch in 0..v.channels as usize {
-                        dst[d(ch)].fill(value[ch]);
-                    }
-                }
-                Op::Map { src: a, dst: v, f } => {
-                    for ch in 0..v.channels as usize {
-                        let x = src.reg(a.channel(ch), n);
-                        let o = &mut dst[d(ch)];
-                        for i in 0..n {
-                            o[i] = match *f {
-                                Unary::Abs => x[i].abs(),
-                                Unary::Clamp(lo, hi) => x[i].max(lo).min(hi),
-                                Unary::ScaleBias(s, b) => x[i] * s + b,
-                            };
-                        }
-                    }
-                }
-                Op::Zip { a, b, dst: v, f } => {
-                    for ch in 0..v.channels as usize {
-                        let x = src.reg(a.channel(ch), n);
-                        let y = src.reg(b.channel(ch), n);
-                        let o = &mut dst[d(ch)];
-                        for i in 0..n {
-                            o[i] = match f {
-                                Binary::Add => x[i] + y[i],
-                                Binary::Mul => x[i] * y[i],
-                                Binary::Sub => x[i] - y[i],
-                                Binary::Min => x[i].min(y[i]),
-                                Binary::Max => x[i].max(y[i]),
-                            };
-                        }
-                    }
-                }
-                Op::Mix { a, b, t, dst: v } => {
-                    let t = src.reg(*t, n);
-                    for ch in 0..v.channels as usize {
-                        let x = src.reg(a.channel(ch), n);
-                        let y = src.reg(b.channel(ch), n);
-                        let o = &mut dst[d(ch)];
-                        for i in 0..n {
-                            o[i] = x[i] + (y[i] - x[i]) * t[i];
-                        }
-                    }
-                }
-                Op::Fractal {
-                    values,
-                    octaves,
-                    kind,
-                    fade,
-                    ..
-                } => {
-                    let mut states = [FractalState::<f32>::new(); BLOCK];
-                    let fade = fade.as_ref().zip(widths);
-                    let absolute =
-                        matches!(kind, FractalKind::Turbulence | FractalKind::Ridged { .. });
-                    for (i, (r, oct)) in values.iter().zip(octaves).enumerate() {
-                        let v = src.reg(*r, n);
-                        match fade {
-                            None => {
-                                for (st, &x) in states.iter_mut().zip(v) {
-                                    st.step(*kind, oct, x);
-                                }
-                            }
-                            Some((f, w)) => {
-                                let cycles = f.cycles.get(i).copied().unwrap_or(0.0);
-                                for ((st, &x), &w) in states.iter_mut().zip(v).zip(w) {
-                                    let g = Fade::weight(w * cycles);
-                                    let x = if g == 1.0 {
-                                        x
-                                    } else {
-                                        let x = if absolute { x.abs() } else { x };
-                                        g * x + (1.0 - g) * f.mean
-                                    };
-                                    st.step(*kind, oct, x);
-                                }
+            }
+            Op::Displace {
+                src: s, by, scale, ..
+            } => {
+                let q = src.pts(*s, n);
+                for (a, c) in [q.x, q.y, q.z, q.t].into_iter().enumerate() {
+                    let o = &mut dst[d(a)];
+                    match by[a] {
+                        Some(r) => {
+                            let b = src.reg(r, n);
+                            for i in 0..n {
+                                o[i] = c[i] + *scale * b[i];
                             }
                         }
-                    }
-                    for (o, st) in dst[d(0)].iter_mut().zip(states) {
-                        *o = st.finish();
+                        None => o.copy_from_slice(c),
                     }
                 }
-                Op::Ramp {
-                    src: a,
-                    ramp,
-                    filter,
-                    ..
-                } => {
-                    let x = src.reg(*a, n);
-                    let (r, rest) = dst.split_at_mut(BLOCK);
-                    let (g, b) = rest.split_at_mut(BLOCK);
-                    ramp.eval_block(x, [&mut r[..n], &mut g[..n], &mut b[..n]]);
-                    if let (Some(f), Some(w)) = (filter, widths) {
-                        for i in 0..n {
-                            let c = f.apply(ramp, x[i], w[i], [r[i], g[i], b[i]]);
-                            (r[i], g[i], b[i]) = (c[0], c[1], c[2]);
+            }
+            Op::Field { pts: q, field, .. } => field.0.eval_block(src.pts(*q, n), &mut dst[d(0)]),
+            Op::Filtered {
+                pts: q,
+                fixed,
+                varying,
+                width,
+                scale,
+                ..
+            } => match widths {
+                None => fixed.0.eval_block(src.pts(*q, n), &mut dst[d(0)]),
+                Some(w) => {
+                    let mut box_side = [0.0f32; BLOCK];
+                    for (b, &w) in box_side.iter_mut().zip(w) {
+                        *b = width.hypot(scale * w);
+                    }
+                    varying.eval_widths(src.pts(*q, n), &box_side[..n], &mut dst[d(0)]);
+                }
+            },
+            Op::Const { dst: v, value } => {
+                for ch in 0..v.channels as usize {
+                    dst[d(ch)].fill(value[ch]);
+                }
+            }
+            Op::Map { src: a, dst: v, f } => {
+                for ch in 0..v.channels as usize {
+                    let x = src.reg(a.channel(ch), n);
+                    let o = &mut dst[d(ch)];
+                    for i in 0..n {
+                        o[i] = match *f {
+                            Unary::Abs => x[i].abs(),
+                            Unary::Clamp(lo, hi) => x[i].max(lo).min(hi),
+                            Unary::ScaleBias(s, b) => x[i] * s + b,
+                        };
+                    }
+                }
+            }
+            Op::Zip { a, b, dst: v, f } => {
+                for ch in 0..v.channels as usize {
+                    let x = src.reg(a.channel(ch), n);
+                    let y = src.reg(b.channel(ch), n);
+                    let o = &mut dst[d(ch)];
+                    for i in 0..n {
+                        o[i] = match f {
+                            Binary::Add => x[i] + y[i],
+                            Binary::Mul => x[i] * y[i],
+                            Binary::Sub => x[i] - y[i],
+                            Binary::Min => x[i].min(y[i]),
+                            Binary::Max => x[i].max(y[i]),
+                        };
+                    }
+                }
+            }
+            Op::Mix { a, b, t, dst: v } => {
+                let t = src.reg(*t, n);
+                for ch in 0..v.channels as usize {
+                    let x = src.reg(a.channel(ch), n);
+                    let y = src.reg(b.channel(ch), n);
+                    let o = &mut dst[d(ch)];
+                    for i in 0..n {
+                        o[i] = x[i] + (y[i] - x[i]) * t[i];
+                    }
+                }
+            }
+            Op::Fractal {
+                fused: Some(f),
+                kind,
+                ..
+            } if !by_octaves => {
+                let sum = OctaveSum {
+                    kind: *kind,
+                    octaves: &f.octaves,
+                };
+                let done = f
+                    .field
+                    .0
+                    .octave_sum_block(sum, src.pts(f.pts, n), &mut dst[d(0)]);
+                debug_assert!(done, "a fused fractal's field has its octave sum");
+            }
+            Op::Fractal {
+                values,
+                octaves,
+                kind,
+                fade,
+                ..
+            } => {
+                let mut states = [FractalState::<f32>::new(); BLOCK];
+                let fade = fade.as_ref().zip(widths);
+                let absolute = matches!(kind, FractalKind::Turbulence | FractalKind::Ridged { .. });
+                for (i, (r, oct)) in values.iter().zip(octaves).enumerate() {
+                    let v = src.reg(*r, n);
+                    match fade {
+                        None => {
+                            for (st, &x) in states.iter_mut().zip(v) {
+                                st.step(*kind, oct, x);
+                            }
+                        }
+                        Some((f, w)) => {
+                            let cycles = f.cycles.get(i).copied().unwrap_or(0.0);
+                            for ((st, &x), &w) in states.iter_mut().zip(v).zip(w) {
+                                let g = Fade::weight(w * cycles);
+                                let x = if g == 1.0 {
+                                    x
+                                } else {
+                                    let x = if absolute { x.abs() } else { x };
+                                    g * x + (1.0 - g) * f.mean
+                                };
+                                st.step(*kind, oct, x);
+                            }
                         }
                     }
                 }
-                Op::Custom {
-                    inputs,
-                    outputs,
-                    op,
-                    ..
-                } => {
-                    let ins: Vec<&[f32]> = inputs.iter().map(|r| src.reg(*r, n)).collect();
-                    let mut outs: Vec<&mut [f32]> = dst
-                        .chunks_mut(BLOCK)
-                        .take(*outputs as usize)
-                        .map(|c| &mut c[..n])
-                        .collect();
-                    op.run(&ins, &mut outs);
+                for (o, st) in dst[d(0)].iter_mut().zip(states) {
+                    *o = st.finish();
+                }
+            }
+            Op::Ramp {
+                src: a,
+                ramp,
+                filter,
+                ..
+            } => {
+                let x = src.reg(*a, n);
+                let (r, rest) = dst.split_at_mut(BLOCK);
+                let (g, b) = rest.split_at_mut(BLOCK);
+                ramp.eval_block(x, [&mut r[..n], &mut g[..n], &mut b[..n]]);
+                if let (Some(f), Some(w)) = (filter, widths) {
+                    for i in 0..n {
+                        let c = f.apply(ramp, x[i], w[i], [r[i], g[i], b[i]]);
+                        (r[i], g[i], b[i]) = (c[0], c[1], c[2]);
+                    }
+                }
+            }
+            Op::Custom {
+                inputs,
+                outputs,
+                op,
+                ..
+            } => {
+                let ins: Vec<&[f32]> = inputs.iter().map(|r| src.reg(*r, n)).collect();
+                let mut outs: Vec<&mut [f32]> = dst
+                    .chunks_mut(BLOCK)
+                    .take(*outputs as usize)
+                    .map(|c| &mut c[..n])
+                    .collect();
+                op.run(&ins, &mut outs);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{parse, CompileOptions, Graph};
+
+    fn graph(node: &str, options: &CompileOptions) -> Graph {
+        let text = format!(
+            "format = \"proctex/1\"\nseed = 3\n[nodes.n]\n{node}\n[outputs.out]\nnode = \"n\"\n"
+        );
+        Graph::compile_with(&parse(&text, None).expect("parses"), options).expect("compiles")
+    }
+
+    fn fused_count(p: &Program) -> usize {
+        p.ops
+            .iter()
+            .filter(|op| matches!(op, Op::Fractal { fused: Some(_), .. }))
+            .count()
+    }
+
+    /// The points of one block: a spread over several cells and octaves, negative
+    /// coordinates, points far out, and non-finite ones.
+    fn block() -> [Vec<f32>; 4] {
+        let mut c: [Vec<f32>; 4] = Default::default();
+        let mut h = 0x9e37_79b9_u32;
+        for i in 0..BLOCK - 5 {
+            for (a, v) in c.iter_mut().enumerate() {
+                h = h
+                    .wrapping_mul(0x2c1b_3c6d)
+                    .wrapping_add(0x297a_2d39 + a as u32);
+                let u = (h >> 8) as f32 / (1u32 << 24) as f32;
+                v.push((u - 0.5) * if i % 7 == 0 { 2.0e4 } else { 9.0 });
+            }
+        }
+        for x in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 1.0e30, -0.0] {
+            for v in &mut c {
+                v.push(x);
+            }
+        }
+        c
+    }
+
+    /// The result register's bits, the fused sums computed from their octave values
+    /// (`octaves`) or by their fused kernels.
+    fn result_bits(p: &Program, octaves: bool, widths: Option<&[f32]>) -> Vec<u32> {
+        let [x, y, z, t] = block();
+        let mut regs = vec![0.0; p.registers as usize * BLOCK];
+        run_ops(
+            &p.ops,
+            Points::new(&x, &y, &z, &t),
+            widths,
+            octaves,
+            &mut regs,
+        );
+        (0..p.channels())
+            .flat_map(|c| reg(&regs, p.result.channel(c), x.len()).to_vec())
+            .map(f32::to_bits)
+            .collect()
+    }
+
+    #[test]
+    fn fused_fractal_sums_equal_their_octaves_bit_for_bit() {
+        let sources = [
+            "{ type = \"perlin\", frequency = 2.5 }",
+            "{ type = \"perlin\", variant = \"improved\", dimensions = 2 }",
+            "{ type = \"perlin\", variant = \"improved\", permutation = \"reference\" }",
+            "{ type = \"simplex\", dimensions = 2, frequency = 0.7 }",
+            "{ type = \"simplex\", dimensions = 4 }",
+            "{ type = \"value\", interpolation = \"catmull_rom\" }",
+        ];
+        let plain = CompileOptions::default();
+        let mut checked = 0;
+        for source in sources {
+            for kind in ["fbm", "turbulence", "ridged", "hybrid"] {
+                for extra in ["", "frequency = 1.7\nlacunarity = 2.3\ngain = 0.6\n"] {
+                    let node = format!(
+                        "type = \"fractal\"\nkind = \"{kind}\"\noctaves = 5\n{extra}source = {source}"
+                    );
+                    let g = graph(&node, &plain);
+                    let p = &g.output(None).unwrap().program;
+                    assert_eq!(fused_count(p), 1, "{node}: the sum is fused");
+                    assert_eq!(
+                        result_bits(p, false, None),
+                        result_bits(p, true, None),
+                        "{node}"
+                    );
+                    checked += 1;
                 }
             }
         }
+        assert_eq!(checked, 48);
+        // The marble material's turbulence too.
+        let g = graph("type = \"marble\"", &plain);
+        let p = &g.output(None).unwrap().program;
+        assert_eq!(fused_count(p), 1);
+        assert_eq!(result_bits(p, false, None), result_bits(p, true, None));
+    }
+
+    #[test]
+    fn fractal_sums_that_cannot_fuse_keep_their_octaves() {
+        let plain = CompileOptions::default();
+        // A source of more than one lattice noise, and one with no octave sum of its own.
+        for source in [
+            "{ type = \"add\", a = { type = \"perlin\" }, b = 0.5 }",
+            "{ type = \"worley\" }",
+        ] {
+            let g = graph(
+                &format!("type = \"fractal\"\noctaves = 4\nsource = {source}"),
+                &plain,
+            );
+            assert_eq!(fused_count(&g.output(None).unwrap().program), 0, "{source}");
+        }
+        // A tileable compile fits each octave's period to its points.
+        let tile = CompileOptions {
+            tileable: true,
+            ..CompileOptions::default()
+        };
+        let g = graph(
+            "type = \"fractal\"\noctaves = 4\nsource = { type = \"perlin\", frequency = 4 }",
+            &tile,
+        );
+        assert_eq!(fused_count(&g.output(None).unwrap().program), 0);
+    }
+
+    #[test]
+    fn a_footprint_that_fades_an_octave_takes_the_octave_values() {
+        let g = graph(
+            "type = \"fractal\"\nkind = \"turbulence\"\noctaves = 6\nsource = { type = \"perlin\", frequency = 4 }",
+            &CompileOptions::default(),
+        );
+        let p = &g.output(None).unwrap().program;
+        assert_eq!(fused_count(p), 1);
+        let point = result_bits(p, false, None);
+        // The finest octave has 4·2⁵ = 128 cycles per unit: a footprint of 1/1024 keeps
+        // every octave (0.125 cycles per footprint, weight 1), one of 1/256 fades it.
+        let keep = [1.0 / 1024.0; BLOCK];
+        assert_eq!(result_bits(p, false, Some(&keep)), point);
+        let fade = [1.0 / 256.0; BLOCK];
+        let faded = result_bits(p, false, Some(&fade));
+        assert_eq!(faded, result_bits(p, true, Some(&fade)));
+        assert_ne!(faded, point);
     }
 }

@@ -118,9 +118,10 @@ fn compile_fractal(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
     let octaves = params.schedule();
     let mut values = Vec::with_capacity(octaves.len());
     let mut points = Vec::with_capacity(octaves.len());
+    let start = ctx.emitted();
+    let src = ctx.points();
     for o in &octaves {
         let dst = ctx.alloc_points();
-        let src = ctx.points();
         ctx.emit(Op::ScaleShift {
             src,
             dst,
@@ -131,12 +132,14 @@ fn compile_fractal(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
         points.push(dst);
     }
     let fade = fade_of(ctx, &values, &points);
+    let fused = ctx.fuse_octaves(start, src, kind, &octaves, &values);
     let dst = ctx.alloc(1);
     ctx.emit(Op::Fractal {
         values,
         octaves,
         kind,
         fade: Some(fade),
+        fused,
         dst: dst.base,
     });
     Ok(dst)

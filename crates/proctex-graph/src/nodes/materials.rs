@@ -304,8 +304,9 @@ fn compile_marble(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
         let schedule = params.schedule();
         let mut values = Vec::with_capacity(schedule.len());
         let mut points = Vec::with_capacity(schedule.len());
+        let start = ctx.emitted();
+        let src = ctx.points();
         for o in &schedule {
-            let src = ctx.points();
             let pts = ctx.alloc_points();
             ctx.emit(Op::ScaleShift {
                 src,
@@ -317,12 +318,14 @@ fn compile_marble(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
             points.push(pts);
         }
         let fade = super::fractal::fade_of(ctx, &values, &points);
+        let fused = ctx.fuse_octaves(start, src, params.kind, &schedule, &values);
         let turb = ctx.alloc(1);
         ctx.emit(Op::Fractal {
             values,
             octaves: schedule,
             kind: params.kind,
             fade: Some(fade),
+            fused,
             dst: turb.base,
         });
         let t = scaled(ctx, turb, amplitude);
