@@ -90,7 +90,7 @@ impl ColorRamp {
             let u = (v - first) / span;
             v = first + (u - u.floor()) * span;
         }
-        let i = self.stops.partition_point(|s| s.0 <= v);
+        let i = stops_at_or_below(&self.stops, v);
         if i == 0 {
             return self.stops[0].1;
         }
@@ -120,9 +120,46 @@ impl ColorRamp {
     }
 }
 
+/// The number of `stops` at or below `v`. The stops are sorted, so those are a prefix: counted
+/// without branches for a short ramp (a binary search's branches mispredict on noise), found
+/// by bisection for a long one — the same index.
+fn stops_at_or_below(stops: &[(f32, Rgb)], v: f32) -> usize {
+    if stops.len() <= 16 {
+        stops.iter().map(|s| usize::from(s.0 <= v)).sum()
+    } else {
+        stops.partition_point(|s| s.0 <= v)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn counted_stops_are_the_bisected_prefix() {
+        let mut h = 7u32;
+        let mut next = || {
+            h = h.wrapping_mul(0x2c1b_3c6d).wrapping_add(0x297a_2d39);
+            (h >> 8) as f32 / (1u32 << 24) as f32
+        };
+        for n in 1..=24 {
+            // Sorted positions with repeats (quantised to eighths).
+            let mut at: Vec<f32> = (0..n).map(|_| (next() * 8.0).floor() / 8.0).collect();
+            at.sort_by(f32::total_cmp);
+            let stops: Vec<(f32, Rgb)> = at.iter().map(|&a| (a, [a; 3])).collect();
+            let probes = (0..64)
+                .map(|_| next() * 1.5 - 0.25)
+                .chain(at.iter().copied())
+                .chain([f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0]);
+            for v in probes {
+                assert_eq!(
+                    stops_at_or_below(&stops, v),
+                    stops.partition_point(|s| s.0 <= v),
+                    "{n} stops, v = {v}"
+                );
+            }
+        }
+    }
 
     fn ramp(i: RampInterpolation, repeat: bool) -> ColorRamp {
         ColorRamp::new(

@@ -157,14 +157,18 @@ pub fn render_rows<S, I, E>(
             for p in pts.iter_mut() {
                 p.resize(w, 0.0);
             }
+            // A pixel's x depends on its column alone and its y on its row alone (z and t
+            // are constant), so each is computed once per tile or row — by
+            // `pixel_point`, the same bits.
+            let [xs, ys, zs, ts] = pts;
+            for (x, i) in xs.iter_mut().zip(t.x0..t.x1) {
+                *x = spec.pixel_point(i, t.y0)[0];
+            }
+            zs.fill(spec.z);
+            ts.fill(spec.t);
             for (j, row) in (t.y0..t.y1).zip(rows) {
-                for (k, i) in (t.x0..t.x1).enumerate() {
-                    let q = spec.pixel_point(i, j);
-                    for a in 0..4 {
-                        pts[a][k] = q[a];
-                    }
-                }
-                let points = Points::new(&pts[0], &pts[1], &pts[2], &pts[3]);
+                ys.fill(spec.pixel_point(t.x0, j)[1]);
+                let points = Points::new(xs, ys, zs, ts);
                 eval(scratch, points, row);
             }
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
