@@ -439,7 +439,6 @@ impl<K: Kernel> Kernel for Fractal<K> {
     }
 }
 
-/// Visitor that wraps the kernel it is given in a fractal sum and passes that on to `v`.
 /// A fractal sum to evaluate over a kernel: how the octaves combine and their schedule
 /// (each octave's point is `frequency · p + drift`). [`Fractal`] holds one; the graph
 /// evaluator builds one for a `fractal` node whose source is a single lattice noise.
@@ -515,7 +514,7 @@ fn octave_points<const N: usize>(
     }
 }
 
-/// The visitor that sums octaves of the kernel it visits and hands the sum to `v`.
+/// Visitor that wraps the kernel it is given in a fractal sum and passes that on to `v`.
 pub(crate) struct Over<'a, V> {
     kind: FractalKind,
     octaves: &'a [Octave],
