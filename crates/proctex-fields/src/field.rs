@@ -174,12 +174,13 @@ pub trait Kernel: Send + Sync {
     }
 
     /// The fractal sum `sum` of this kernel over a block at `level`: what
-    /// [`Fractal`](crate::fractal::Fractal)`<Self>` evaluates (the octaves in registers, the
-    /// kernel's specialisation picked once per block).
-    ///
-    /// The default is a generic instance, compiled where it is used; the lattice noises of
-    /// this crate (seed-form and improved Perlin, simplex, value noise) override it like
-    /// [`Kernel::eval_block_at`], so a fractal sum of one of them is compiled once, here.
+    /// [`Fractal`](crate::fractal::Fractal)`<Self>` evaluates. The default is the fused loop
+    /// (the kernel's specialisation picked once per block, the octaves summed in registers),
+    /// a generic instance compiled where it is used; the lattice noises of this crate
+    /// (seed-form and improved Perlin, simplex, value noise) override it like
+    /// [`Kernel::eval_block_at`], so a fractal sum of one of them is compiled once, here —
+    /// fused for their common configurations, octave by octave through their compiled
+    /// block kernels for periodic and 4D simplex and periodic improved Perlin (same bits).
     fn octave_sum_at(&self, sum: OctaveSum<'_>, level: Level, p: Points<'_>, out: &mut [f32])
     where
         Self: Sized,
