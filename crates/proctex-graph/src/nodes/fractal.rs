@@ -1,6 +1,6 @@
 //! Fractal sums of any scalar subgraph.
 
-use proctex_fields::fractal::{FractalKind, FractalParams};
+use proctex_fields::fractal::{FractalKind, FractalParams, Octave};
 
 use crate::compile::NodeCtx;
 use crate::error::GraphError;
@@ -115,7 +115,22 @@ fn compile_fractal(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
     params.drift = ctx.vectors("drift")?;
     let kind = params.kind;
     let base = ctx.number("frequency")?;
-    let octaves = params.schedule();
+    octave_sum(ctx, kind, params.schedule(), base, |ctx, pts| {
+        ctx.input_at("source", pts)
+    })
+}
+
+/// Emits a fractal sum at the node's points: per octave `o` a `ScaleShift` of the points by
+/// `o.frequency · base` and `o.drift`, the source compiled at those points (`source`), then
+/// the combining op with its footprint fade — fused when the octaves are one lattice noise
+/// ([`NodeCtx::fuse_octaves`]). Returns the sum's register.
+pub(crate) fn octave_sum(
+    ctx: &mut NodeCtx<'_, '_>,
+    kind: FractalKind,
+    octaves: Vec<Octave>,
+    base: f32,
+    mut source: impl FnMut(&mut NodeCtx<'_, '_>, PtReg) -> Result<ValReg, GraphError>,
+) -> Result<ValReg, GraphError> {
     let mut values = Vec::with_capacity(octaves.len());
     let mut points = Vec::with_capacity(octaves.len());
     let start = ctx.emitted();
@@ -128,7 +143,7 @@ fn compile_fractal(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
             scale: o.frequency * base,
             shift: o.drift,
         });
-        values.push(ctx.input_at("source", dst)?.base);
+        values.push(source(ctx, dst)?.base);
         points.push(dst);
     }
     let fade = fade_of(ctx, &values, &points);
@@ -149,7 +164,7 @@ fn compile_fractal(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
 /// each octave's cycles per unit of footprint are its value's known highest frequency, else
 /// one cycle per unit at its points (a source of unit frequency). The mean is measured
 /// once the program is complete.
-pub(crate) fn fade_of(ctx: &NodeCtx<'_, '_>, values: &[u32], points: &[PtReg]) -> Fade {
+fn fade_of(ctx: &NodeCtx<'_, '_>, values: &[u32], points: &[PtReg]) -> Fade {
     let cycles = values
         .iter()
         .zip(points)

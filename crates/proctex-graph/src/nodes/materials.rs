@@ -301,33 +301,10 @@ fn compile_marble(ctx: &mut NodeCtx<'_, '_>) -> Result<ValReg, GraphError> {
     let mut s = scaled(ctx, d, frequency);
     if amplitude != 0.0 {
         let params = FractalParams::turbulence(octaves);
-        let schedule = params.schedule();
-        let mut values = Vec::with_capacity(schedule.len());
-        let mut points = Vec::with_capacity(schedule.len());
-        let start = ctx.emitted();
-        let src = ctx.points();
-        for o in &schedule {
-            let pts = ctx.alloc_points();
-            ctx.emit(Op::ScaleShift {
-                src,
-                dst: pts,
-                scale: o.frequency * f0,
-                shift: o.drift,
-            });
-            values.push(noise(ctx, 0, 1.0, pts).base);
-            points.push(pts);
-        }
-        let fade = super::fractal::fade_of(ctx, &values, &points);
-        let fused = ctx.fuse_octaves(start, src, params.kind, &schedule, &values);
-        let turb = ctx.alloc(1);
-        ctx.emit(Op::Fractal {
-            values,
-            octaves: schedule,
-            kind: params.kind,
-            fade: Some(fade),
-            fused,
-            dst: turb.base,
-        });
+        let turb =
+            super::fractal::octave_sum(ctx, params.kind, params.schedule(), f0, |ctx, pts| {
+                Ok(noise(ctx, 0, 1.0, pts))
+            })?;
         let t = scaled(ctx, turb, amplitude);
         s = zip(ctx, s, t, Binary::Add);
     }
