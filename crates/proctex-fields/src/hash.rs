@@ -99,6 +99,74 @@ impl<U: Uint, const D: usize> CellKeys<U, D> {
     }
 }
 
+/// The key terms of [`key`] for `S` lattice coordinates per axis — the `S` neighbours of a
+/// cell along each axis (an interpolation footprint) — so that each of the `Sᴰ` corners
+/// costs `D − 1` additions and no multiply: `termsₐ[k] = cₐ[k]·pₐ` (x: `⊕ seed`) and the
+/// corner `(k₀, …)` has the key `terms₀[k₀] + terms₁[k₁] + …`, summed in [`key`]'s order,
+/// so the same bits as [`key`] of its coordinates. A corner loop that LLVM keeps rolled
+/// (the portable level's) would otherwise multiply `D` times per corner.
+#[derive(Clone, Copy, Debug)]
+pub struct AxisKeys<U, const D: usize, const S: usize> {
+    terms: [[U; S]; D],
+}
+
+impl<U: Uint, const D: usize, const S: usize> AxisKeys<U, D, S> {
+    /// The terms of the coordinates `coords[a][k]` (any integers: wrapped neighbours too).
+    #[inline(always)]
+    #[must_use]
+    pub fn new(seed: u32, coords: &[[U; S]; D]) -> Self {
+        let mut terms = [[U::splat(0); S]; D];
+        axes!(a < D, {
+            for k in 0..S {
+                let t = coords[a][k].wmul(U::splat(AXIS_PRIMES[a]));
+                terms[a][k] = if a == 0 { t ^ U::splat(seed) } else { t };
+            }
+        });
+        AxisKeys { terms }
+    }
+
+    /// The terms of the consecutive coordinates `first[a] + k` (no period), one multiply
+    /// per axis: `(c + k)·p = c·p + k·p` in wrapping arithmetic.
+    #[inline(always)]
+    #[must_use]
+    pub fn consecutive(seed: u32, first: [U; D]) -> Self {
+        let mut terms = [[U::splat(0); S]; D];
+        axes!(a < D, {
+            let base = first[a].wmul(U::splat(AXIS_PRIMES[a]));
+            for k in 0..S {
+                let t = base.wadd(U::splat((k as u32).wrapping_mul(AXIS_PRIMES[a])));
+                terms[a][k] = if a == 0 { t ^ U::splat(seed) } else { t };
+            }
+        });
+        AxisKeys { terms }
+    }
+
+    /// The key of the corner with index `k[a]` along each axis.
+    #[inline(always)]
+    #[must_use]
+    pub fn key(&self, k: [usize; D]) -> U {
+        let mut h = self.terms[0][k[0]];
+        axes!(a < D, {
+            if a > 0 {
+                h = h.wadd(self.terms[a][k[a]]);
+            }
+        });
+        h
+    }
+}
+
+impl<U: Uint, const D: usize> AxisKeys<U, D, 2> {
+    /// The key of a cell corner numbered by its bits, bit `a` set for the upper neighbour
+    /// along axis `a`.
+    #[inline(always)]
+    #[must_use]
+    pub fn corner(&self, corner: usize) -> U {
+        let mut k = [0; D];
+        axes!(a < D, k[a] = corner >> a & 1);
+        self.key(k)
+    }
+}
+
 /// Multiplier of [`multiplicative`] (FastNoise Lite's hash constant, an odd number with
 /// well-spread bits).
 pub const MULT_HASH: u32 = 0x27d4_eb2d;
@@ -192,6 +260,41 @@ mod tests {
         let h = lattice::<U32x8, 2>(99, [xs, ys]);
         for i in 0..WIDTH {
             assert_eq!(h.0[i], lattice::<u32, 2>(99, [xs.0[i], 17]));
+        }
+    }
+
+    #[test]
+    fn axis_keys_equal_the_key_of_every_corner() {
+        // Coordinates near the wrap of u32 and negative ones, arbitrary neighbours (as a
+        // period's wrap gives) and consecutive ones.
+        let c = |a: u32, k: u32| {
+            U32x8(core::array::from_fn(|i| {
+                (i as u32)
+                    .wrapping_mul(0x9e37_79b9 ^ a)
+                    .wrapping_add(k.wrapping_mul(0x7fff_fff1))
+            }))
+        };
+        let coords: [[U32x8; 4]; 3] =
+            core::array::from_fn(|a| core::array::from_fn(|k| c(a as u32, k as u32)));
+        let any = AxisKeys::<U32x8, 3, 4>::new(0xdead_beef, &coords);
+        let first = [coords[0][0], coords[1][0], coords[2][0]];
+        let next = AxisKeys::<U32x8, 3, 4>::consecutive(0xdead_beef, first);
+        for k0 in 0..4 {
+            for k1 in 0..4 {
+                for k2 in 0..4 {
+                    let at = [coords[0][k0], coords[1][k1], coords[2][k2]];
+                    assert_eq!(any.key([k0, k1, k2]), key(0xdead_beef, at));
+                    let step = |a: usize, k: usize| first[a].wadd(U32x8::splat(k as u32));
+                    let up = [step(0, k0), step(1, k1), step(2, k2)];
+                    assert_eq!(next.key([k0, k1, k2]), key(0xdead_beef, up));
+                }
+            }
+        }
+        let pairs = [[coords[0][0], coords[0][3]], [coords[1][2], coords[1][1]]];
+        let cell = AxisKeys::<U32x8, 2, 2>::new(5, &pairs);
+        for corner in 0..4 {
+            let at = [pairs[0][corner & 1], pairs[1][corner >> 1]];
+            assert_eq!(cell.corner(corner), key(5, at));
         }
     }
 

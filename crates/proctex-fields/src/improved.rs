@@ -88,7 +88,7 @@
 use crate::fade::Fade;
 use crate::field::{Kernel, KernelVisitor};
 use crate::gradient::GradientKernel;
-use crate::hash::{multiplicative, SplitMix};
+use crate::hash::{multiplicative_key, AxisKeys, SplitMix};
 use crate::hypercube;
 use crate::lane::{Real, Uint};
 use crate::tiling::Period;
@@ -392,9 +392,7 @@ impl ImprovedPerlin {
         let mut u = [R::zero(); D];
         let mut du = [R::zero(); D];
         // Axes are stepped through with `axes!` (written out), not a loop: see `axes!`
-        // (macros.rs) for what LLVM's loop vectoriser does to such loops otherwise. (The
-        // corner loop is unrolled by LLVM; a `black_box(())` in it, as in simplex, made
-        // 3D 25% slower.)
+        // (macros.rs) for what LLVM's loop vectoriser does to such loops otherwise.
         axes!(a < D, {
             let fl = p[a].floor();
             let c = p[a].floor_to_u();
@@ -433,59 +431,79 @@ impl ImprovedPerlin {
                 hashes = self.perm_hashes::<R::U, D>(&cell);
             }
         }
+        // The hashed forms' key terms, multiplied once per cell ([`AxisKeys`]).
+        let keys = if !HASHED || PER {
+            AxisKeys::<R::U, D, 2>::new(self.seed, &cell)
+        } else {
+            let mut first = [R::U::splat(0); D];
+            axes!(a < D, first[a] = cell[a][0]);
+            AxisKeys::<R::U, D, 2>::consecutive(self.seed, first)
+        };
         let mut val = [R::zero(); 16];
         let mut grad = [[R::zero(); D]; 16];
-        for corner in 0..(1usize << D) {
-            let mut h = hashes[corner];
-            let mut o = [R::zero(); D];
-            let mut c = [R::U::splat(0); D];
-            axes!(a < D, {
-                let up = corner >> a & 1 == 1;
-                o[a] = if up { f[a] - R::one() } else { f[a] };
-                c[a] = cell[a][usize::from(up)];
-            });
-            if HASHED && D == 2 {
-                // The 8 hashed 2D gradients, from the top 3 bits of the hash.
-                let h = multiplicative(self.seed, c);
-                val[corner] = octo_dot(h, o[0], o[D - 1]);
-                if GRAD {
-                    let g = octo_grad::<R>(h);
-                    grad[corner][0] = g[0];
-                    grad[corner][D - 1] = g[1];
+        // Up to 3D the corners written out (`corner` a constant in each copy): LLVM's
+        // unroller kept the loop rolled at the AVX2 level once the keys were shared,
+        // reading each corner's terms from the stack by a run-time index. 4D's sixteen
+        // corners stay a loop (written out, they multiplied the crate's build time).
+        macro_rules! corner {
+            ($corner:expr) => {{
+                let corner: usize = $corner;
+                let mut h = hashes[corner];
+                let mut o = [R::zero(); D];
+                axes!(a < D, {
+                    let up = corner >> a & 1 == 1;
+                    o[a] = if up { f[a] - R::one() } else { f[a] };
+                });
+                if HASHED && D == 2 {
+                    // The 8 hashed 2D gradients, from the top 3 bits of the hash.
+                    let h = multiplicative_key(keys.corner(corner));
+                    val[corner] = octo_dot(h, o[0], o[D - 1]);
+                    if GRAD {
+                        let g = octo_grad::<R>(h);
+                        grad[corner][0] = g[0];
+                        grad[corner][D - 1] = g[1];
+                    }
+                } else {
+                    if HASHED {
+                        // Top bits of the hash: 16 gradients (1D, 3D) or 32 (4D).
+                        h = multiplicative_key(keys.corner(corner)) >> if D == 4 { 27 } else { 28 };
+                    }
+                    if one_cell && (D == 2 || D == 3) {
+                        let k = (one_hashes[corner] & 15) as usize;
+                        let mut v = R::zero();
+                        axes!(a < D, v = v + R::splat(GRAD3[a][k]) * o[a]);
+                        val[corner] = v;
+                        if GRAD {
+                            axes!(a < D, grad[corner][a] = R::splat(GRAD3[a][k]));
+                        }
+                    } else if D == 2 || D == 3 {
+                        val[corner] = grad_dot(h, o);
+                        if GRAD {
+                            axes!(a < D, grad[corner][a] = R::lookup16(&GRAD3[a], h));
+                        }
+                    } else if D == 4 {
+                        // The hypercube set by selects (a 32-entry table read is a gather at
+                        // every level); `& 31` as the table read masked.
+                        let j = h & R::U::splat(31);
+                        val[corner] = hypercube::grad_dot4(j, [o[0], o[1], o[2], o[D - 1]]);
+                        if GRAD {
+                            axes!(a < D, grad[corner][a] = hypercube::grad4_component(j, a));
+                        }
+                    } else {
+                        let g = R::lookup16(&GRAD1, h);
+                        val[corner] = R::zero() + g * o[0];
+                        if GRAD {
+                            grad[corner][0] = g;
+                        }
+                    }
                 }
-                continue;
-            }
-            if HASHED {
-                // Top bits of the hash: 16 gradients (1D, 3D) or 32 (4D).
-                h = multiplicative(self.seed, c) >> if D == 4 { 27 } else { 28 };
-            }
-            if one_cell && (D == 2 || D == 3) {
-                let k = (one_hashes[corner] & 15) as usize;
-                let mut v = R::zero();
-                axes!(a < D, v = v + R::splat(GRAD3[a][k]) * o[a]);
-                val[corner] = v;
-                if GRAD {
-                    axes!(a < D, grad[corner][a] = R::splat(GRAD3[a][k]));
-                }
-            } else if D == 2 || D == 3 {
-                val[corner] = grad_dot(h, o);
-                if GRAD {
-                    axes!(a < D, grad[corner][a] = R::lookup16(&GRAD3[a], h));
-                }
-            } else if D == 4 {
-                // The hypercube set by selects (a 32-entry table read is a gather at every
-                // level); `& 31` as the table read masked.
-                let j = h & R::U::splat(31);
-                val[corner] = hypercube::grad_dot4(j, [o[0], o[1], o[2], o[D - 1]]);
-                if GRAD {
-                    axes!(a < D, grad[corner][a] = hypercube::grad4_component(j, a));
-                }
-            } else {
-                let g = R::lookup16(&GRAD1, h);
-                val[corner] = R::zero() + g * o[0];
-                if GRAD {
-                    grad[corner][0] = g;
-                }
+            }};
+        }
+        if D <= 3 {
+            written_out!(c < (1 << D), [0 1 2 3 4 5 6 7], corner!(c));
+        } else {
+            for c in 0..(1usize << D) {
+                corner!(c);
             }
         }
         // Nested lerps, x first (the reference order).

@@ -176,6 +176,11 @@ pub trait Uint:
     /// shift of a product is not a substitute: LLVM turns `(a·K) << s` into a second
     /// multiply, by `K << s`.)
     fn rotl(self, s: u32) -> Self;
+    /// `rotl(self, 16) ⊕ self`: each half of a lane holds the xor of the lane's two halves.
+    #[inline(always)]
+    fn fold_halves(self) -> Self {
+        self.rotl(16) ^ self
+    }
     /// The lanes read as `i32` and converted to float.
     fn to_real_signed(self) -> Self::R;
     /// The low 24 bits converted to a float in `[0, 1)` (exact).
@@ -667,6 +672,18 @@ impl Uint for $U {
     fn rotl(self, s: u32) -> Self {
         $U(map_array(self.0, |v| v.rotate_left(s)))
     }
+    /// As `t = v ⊕ (v >> 16)`, then `(t << 16) | (t & 0xffff)` (the same bits: `t`'s low
+    /// half is the xor of `v`'s halves): SSE2, the baseline x86-64 level, has no vector
+    /// rotate, and LLVM's SLP vectoriser leaves a lane-wise rotate scalar there — the
+    /// multiply that made the hash too — where this form is four vector instructions, and
+    /// `t`, not a product, keeps its left shift a shift.
+    #[inline(always)]
+    fn fold_halves(self) -> Self {
+        $U(map_array(self.0, |v| {
+            let t = v ^ (v >> 16);
+            (t << 16) | (t & 0xffff)
+        }))
+    }
     #[inline(always)]
     fn to_real_signed(self) -> $F {
         $F(map_array(self.0, |v| v as i32 as f32))
@@ -871,6 +888,12 @@ mod tests {
             same_u(ua.wadd(va), ub.wadd(vb), "wadd");
             same_u(ua.wsub(va), ub.wsub(vb), "wsub");
             same_u(ua.wmul(va), ub.wmul(vb), "wmul");
+            same_u(ua.fold_halves(), ub.fold_halves(), "fold_halves");
+            same_u(
+                ub.fold_halves(),
+                ub.rotl(16) ^ ub,
+                "fold_halves is rotl 16 xor",
+            );
             same_u(ua & va, ub & vb, "and");
             same_u(ua | va, ub | vb, "or");
             same_u(ua ^ va, ub ^ vb, "xor");

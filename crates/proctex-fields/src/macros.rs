@@ -137,8 +137,9 @@ macro_rules! axes {
 }
 
 /// One copy of `$body` per listed index below `$n`, with `$a` bound to it: [`axes!`] for the
-/// axes of a point, and simplex's corners (`k < D + 1`), where a rolled loop converted the
-/// corner index to float and rebuilt its masks at run time.
+/// axes of a point, and the corners of a lattice cell or simplex, where a rolled loop
+/// converted the corner index to float and rebuilt its masks at run time (simplex) or read
+/// each corner's key terms from the stack by a run-time index (Perlin).
 macro_rules! written_out {
     ($a:ident < $n:expr, [$($i:literal)*], $body:expr) => {{
         $(

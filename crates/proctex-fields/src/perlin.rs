@@ -71,7 +71,7 @@
 use crate::fade::Fade;
 use crate::field::Kernel;
 use crate::gradient::GradientKernel;
-use crate::hash::{lattice, SplitMix};
+use crate::hash::{lattice, mix32, AxisKeys, SplitMix};
 use crate::lane::{Real, Uint};
 use crate::tiling::Period;
 use crate::white::shuffled;
@@ -192,46 +192,59 @@ impl Perlin {
         axes!(a < D, one_cell = one_cell && cell[a][0].is_uniform());
         let mut sum = R::zero();
         let mut grad = [R::zero(); D];
-        for corner in 0..(1usize << D) {
-            let mut coords = [R::U::splat(0); D];
-            let mut weight = R::one();
-            let mut off = f;
-            axes!(a < D, {
-                if corner >> a & 1 == 1 {
-                    coords[a] = cell[a][1];
-                    weight = weight * w[a].1;
-                    off[a] = f[a] - R::one();
-                } else {
-                    coords[a] = cell[a][0];
-                    weight = weight * w[a].0;
-                }
-            });
-            let mut g = [R::zero(); D];
-            let mut k;
-            if one_cell {
-                let mut c0 = [0u32; D];
-                axes!(a < D, c0[a] = coords[a].lane(0));
-                let h = lattice::<u32, D>(self.seed, c0);
-                k = R::splat(f32::gather(&self.value, h));
-                axes!(a < D, g[a] = R::splat(f32::gather(&self.grad[a], h)));
-            } else {
-                let h = lattice(self.seed, coords);
-                k = R::gather(&self.value, h);
-                axes!(a < D, g[a] = R::gather(&self.grad[a], h));
-            }
-            axes!(a < D, k = k + g[a] * off[a]);
-            sum = sum + weight * k;
-            if GRAD {
+        // The key terms, multiplied once per cell ([`AxisKeys`]).
+        let keys = AxisKeys::<R::U, D, 2>::new(self.seed, &cell);
+        // Up to 3D the corners written out, as in improved Perlin.
+        macro_rules! corner {
+            ($corner:expr) => {{
+                let corner: usize = $corner;
+                let mut coords = [R::U::splat(0); D];
+                let mut weight = R::one();
+                let mut off = f;
                 axes!(a < D, {
-                    // ∂W/∂x_a: the slope of axis a times the other axes' weights.
-                    let mut dw = if corner >> a & 1 == 1 { sl[a] } else { -sl[a] };
-                    axes!(b < D, {
-                        if b != a {
-                            dw = dw * if corner >> b & 1 == 1 { w[b].1 } else { w[b].0 };
-                        }
-                    });
-                    grad[a] = grad[a] + dw * k + weight * g[a];
+                    if corner >> a & 1 == 1 {
+                        coords[a] = cell[a][1];
+                        weight = weight * w[a].1;
+                        off[a] = f[a] - R::one();
+                    } else {
+                        coords[a] = cell[a][0];
+                        weight = weight * w[a].0;
+                    }
                 });
+                let mut g = [R::zero(); D];
+                let mut k;
+                if one_cell {
+                    let mut c0 = [0u32; D];
+                    axes!(a < D, c0[a] = coords[a].lane(0));
+                    let h = lattice::<u32, D>(self.seed, c0);
+                    k = R::splat(f32::gather(&self.value, h));
+                    axes!(a < D, g[a] = R::splat(f32::gather(&self.grad[a], h)));
+                } else {
+                    let h = mix32(keys.corner(corner));
+                    k = R::gather(&self.value, h);
+                    axes!(a < D, g[a] = R::gather(&self.grad[a], h));
+                }
+                axes!(a < D, k = k + g[a] * off[a]);
+                sum = sum + weight * k;
+                if GRAD {
+                    axes!(a < D, {
+                        // ∂W/∂x_a: the slope of axis a times the other axes' weights.
+                        let mut dw = if corner >> a & 1 == 1 { sl[a] } else { -sl[a] };
+                        axes!(b < D, {
+                            if b != a {
+                                dw = dw * if corner >> b & 1 == 1 { w[b].1 } else { w[b].0 };
+                            }
+                        });
+                        grad[a] = grad[a] + dw * k + weight * g[a];
+                    });
+                }
+            }};
+        }
+        if D <= 3 {
+            written_out!(c < (1 << D), [0 1 2 3 4 5 6 7], corner!(c));
+        } else {
+            for c in 0..(1usize << D) {
+                corner!(c);
             }
         }
         (sum, grad)

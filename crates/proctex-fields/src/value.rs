@@ -62,7 +62,7 @@
 use crate::fade::{Fade, Spline4};
 use crate::field::Kernel;
 use crate::gradient::GradientKernel;
-use crate::hash::lattice;
+use crate::hash::{lattice, mix32, AxisKeys};
 use crate::lane::{Real, Uint};
 use crate::tiling::Period;
 
@@ -118,15 +118,14 @@ pub struct ValueNoise {
     period: Period,
 }
 
-/// Sums `Σ_c Π_a w[a][k_a] · value(c)` over the `Sⁿ` lattice points whose per-axis
-/// coordinates are `coords[a][k]`; with `GRAD` also the gradient (using the weight slopes
+/// Sums `Σ_k Π_a w[a][k_a] · value(k)` over the `Sⁿ` lattice points numbered by their
+/// per-axis indices `k ∈ 0..S`; with `GRAD` also the gradient (using the weight slopes
 /// `dw`). The value is computed identically with and without `GRAD`.
 #[inline(always)]
 pub(crate) fn separable_sum<R: Real, const D: usize, const S: usize, const GRAD: bool>(
-    coords: &[[R::U; S]; D],
     w: &[[R; S]; D],
     dw: &[[R; S]; D],
-    value: impl Fn([R::U; D]) -> R,
+    value: impl Fn([usize; D]) -> R,
 ) -> (R, [R; D]) {
     let mut sum = R::zero();
     let mut grad = [R::zero(); D];
@@ -137,15 +136,13 @@ pub(crate) fn separable_sum<R: Real, const D: usize, const S: usize, const GRAD:
     for corner in 0..n {
         let mut k = [0usize; D];
         let mut rest = corner;
-        let mut c = [R::U::splat(0); D];
         let mut weight = R::one();
         for a in 0..D {
             k[a] = rest % S;
             rest /= S;
-            c[a] = coords[a][k[a]];
             weight = weight * w[a][k[a]];
         }
-        let v = value(c);
+        let v = value(k);
         sum = sum + weight * v;
         if GRAD {
             for (a, g) in grad.iter_mut().enumerate() {
@@ -220,8 +217,6 @@ impl ValueNoise {
 
     #[inline(always)]
     fn eval_d<R: Real, const D: usize, const GRAD: bool>(&self, p: [R; D]) -> (R, [R; D]) {
-        let seed = self.seed;
-        let val = |c: [R::U; D]| value_at::<R, D>(seed, c);
         let mut cell = [R::U::splat(0); D];
         let mut f = [R::zero(); D];
         // Axes written out (`axes!`: a loop over them can be vectorised across the axes).
@@ -247,7 +242,9 @@ impl ValueNoise {
                         dw[a] = [-s, s];
                     }
                 }
-                separable_sum::<R, D, 2, GRAD>(&coords, &w, &dw, val)
+                // The key terms multiplied once per cell ([`AxisKeys`]).
+                let keys = AxisKeys::new(self.seed, &coords);
+                separable_sum::<R, D, 2, GRAD>(&w, &dw, |k| value_of(mix32(keys.key(k))))
             }
             None => {
                 let k = match self.interp {
@@ -265,7 +262,8 @@ impl ValueNoise {
                         dw[a] = k.slopes(f[a]);
                     }
                 }
-                separable_sum::<R, D, 4, GRAD>(&coords, &w, &dw, val)
+                let keys = AxisKeys::new(self.seed, &coords);
+                separable_sum::<R, D, 4, GRAD>(&w, &dw, |k| value_of(mix32(keys.key(k))))
             }
         }
     }
@@ -281,7 +279,13 @@ impl ValueNoise {
 /// The lattice value at (already wrapped) integer coordinates.
 #[inline(always)]
 fn value_at<R: Real, const D: usize>(seed: u32, c: [R::U; D]) -> R {
-    lattice(seed, c).unit_float() * R::splat(2.0) - R::one()
+    value_of(lattice(seed, c))
+}
+
+/// The lattice value of a lattice hash.
+#[inline(always)]
+fn value_of<R: Real>(h: R::U) -> R {
+    h.unit_float() * R::splat(2.0) - R::one()
 }
 
 impl Kernel for ValueNoise {

@@ -326,7 +326,7 @@ fn point_raw<R: Real, const D: usize>(h: R::U) -> [R; D] {
     let mut u = [R::zero(); D];
     u[0] = h.to_real_signed();
     if D > 1 {
-        u[1] = (h.rotl(16) ^ h).to_real_signed();
+        u[1] = h.fold_halves().to_real_signed();
     }
     if D > 2 {
         u[2] = (mix32(h ^ R::U::splat(0x68e3_1da4)) >> 8).to_real_signed();
