@@ -99,12 +99,13 @@ impl<U: Uint, const D: usize> CellKeys<U, D> {
     }
 }
 
-/// The key terms of [`key`] for `S` lattice coordinates per axis — the `S` neighbours of a
-/// cell along each axis (an interpolation footprint) — so that each of the `Sᴰ` corners
-/// costs `D − 1` additions and no multiply: `termsₐ[k] = cₐ[k]·pₐ` (x: `⊕ seed`) and the
-/// corner `(k₀, …)` has the key `terms₀[k₀] + terms₁[k₁] + …`, summed in [`key`]'s order,
-/// so the same bits as [`key`] of its coordinates. A corner loop that LLVM keeps rolled
-/// (the portable level's) would otherwise multiply `D` times per corner.
+/// The key terms of [`lattice`] and [`multiplicative`] (their unmixed key
+/// `k = (seed ⊕ c₀·p₀) + c₁·p₁ + …`) for `S` lattice coordinates per axis — the `S`
+/// neighbours of a cell along each axis (an interpolation footprint) — so that each of the
+/// `Sᴰ` corners costs `D − 1` additions and no multiply: `termsₐ[k] = cₐ[k]·pₐ` (x: `⊕ seed`)
+/// and the corner `(k₀, …)` has the key `terms₀[k₀] + terms₁[k₁] + …`, summed in the key's
+/// order, so the same bits as the key of its coordinates. A corner loop that LLVM keeps
+/// rolled (the portable level's) would otherwise multiply `D` times per corner.
 #[derive(Clone, Copy, Debug)]
 pub struct AxisKeys<U, const D: usize, const S: usize> {
     terms: [[U; S]; D],

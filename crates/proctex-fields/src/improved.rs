@@ -444,7 +444,7 @@ impl ImprovedPerlin {
         // Up to 3D the corners written out (`corner` a constant in each copy): LLVM's
         // unroller kept the loop rolled at the AVX2 level once the keys were shared,
         // reading each corner's terms from the stack by a run-time index. 4D's sixteen
-        // corners stay a loop (written out, they multiplied the crate's build time).
+        // corners stay a loop (written out, they more than doubled the crate's build time).
         macro_rules! corner {
             ($corner:expr) => {{
                 let corner: usize = $corner;
