@@ -56,49 +56,6 @@ pub(crate) fn key<U: Uint, const D: usize>(seed: u32, coords: [U; D]) -> U {
     h
 }
 
-/// [`lattice`] at the corners `cell + δ`, `δ ∈ {0, 1}ᴰ`, of one cell, with the key's
-/// terms computed once per cell: `(cₐ + 1)·pₐ = cₐ·pₐ + pₐ` in wrapping arithmetic, so a
-/// corner costs D selects instead of D multiplies, and gives the same bits as [`lattice`].
-#[derive(Clone, Copy, Debug)]
-pub struct CellKeys<U, const D: usize> {
-    /// The key terms at `cₐ`: `cₐ·pₐ` (x: `seed ⊕ c₀·p₀`, as in the key of [`lattice`]).
-    down: [U; D],
-    /// The key terms at `cₐ + 1`.
-    up: [U; D],
-}
-
-impl<U: Uint, const D: usize> CellKeys<U, D> {
-    /// The products for `cell` under `seed`.
-    #[inline(always)]
-    #[must_use]
-    pub fn new(seed: u32, cell: [U; D]) -> Self {
-        let mut down = [U::splat(0); D];
-        let mut up = [U::splat(0); D];
-        axes!(a < D, {
-            let p = U::splat(AXIS_PRIMES[a]);
-            down[a] = cell[a].wmul(p);
-            up[a] = down[a].wadd(p);
-            if a == 0 {
-                down[a] = down[a] ^ U::splat(seed);
-                up[a] = up[a] ^ U::splat(seed);
-            }
-        });
-        CellKeys { down, up }
-    }
-    /// [`lattice`] of the corner that is one step up along the axes where `step[a]` is set.
-    #[inline(always)]
-    #[must_use]
-    pub fn lattice(&self, step: [U::M; D]) -> U {
-        let mut h = U::select(step[0], self.up[0], self.down[0]);
-        axes!(a < D, {
-            if a > 0 {
-                h = h.wadd(U::select(step[a], self.up[a], self.down[a]));
-            }
-        });
-        mix32(h)
-    }
-}
-
 /// The key terms of [`lattice`] and [`multiplicative`] (their unmixed key
 /// `k = (seed ⊕ c₀·p₀) + c₁·p₁ + …`) for `S` lattice coordinates per axis — the `S`
 /// neighbours of a cell along each axis (an interpolation footprint) — so that each of the
@@ -165,6 +122,20 @@ impl<U: Uint, const D: usize> AxisKeys<U, D, 2> {
         let mut k = [0; D];
         axes!(a < D, k[a] = corner >> a & 1);
         self.key(k)
+    }
+
+    /// [`lattice`] of the corner, per lane, that is one step up along the axes where
+    /// `step[a]` is set (simplex corners, whose steps differ between lanes): `D` selects.
+    #[inline(always)]
+    #[must_use]
+    pub fn lattice_stepped(&self, step: [U::M; D]) -> U {
+        let mut h = U::select(step[0], self.terms[0][1], self.terms[0][0]);
+        axes!(a < D, {
+            if a > 0 {
+                h = h.wadd(U::select(step[a], self.terms[a][1], self.terms[a][0]));
+            }
+        });
+        mix32(h)
     }
 }
 
@@ -300,13 +271,13 @@ mod tests {
     }
 
     #[test]
-    fn cell_keys_equal_lattice_at_every_corner() {
+    fn stepped_axis_keys_equal_lattice_at_every_corner() {
         use crate::lane::{M32x8, Uint};
         let cx = U32x8(core::array::from_fn(|i| (i as i32 * 977 - 3000) as u32));
         let cy = U32x8(core::array::from_fn(|i| {
             (i as u32).wrapping_mul(0x9e37_79b9)
         }));
-        let keys = CellKeys::new(7, [cx, cy]);
+        let keys = AxisKeys::<U32x8, 2, 2>::consecutive(7, [cx, cy]);
         for corner in 0..4u32 {
             // A different corner per lane too: lane i steps by the bits of corner ^ i.
             let m = |axis: u32| {
@@ -318,7 +289,7 @@ mod tests {
                     }
                 }))
             };
-            let h = keys.lattice([m(0), m(1)]);
+            let h = keys.lattice_stepped([m(0), m(1)]);
             for i in 0..WIDTH {
                 let d = corner ^ i as u32;
                 let c = [cx.0[i].wadd(d & 1), cy.0[i].wadd(d >> 1 & 1)];

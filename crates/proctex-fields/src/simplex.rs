@@ -97,7 +97,7 @@
 
 use crate::field::{Kernel, KernelVisitor, Points};
 use crate::gradient::{grad_block, GradientKernel};
-use crate::hash::{lattice, CellKeys};
+use crate::hash::{lattice, AxisKeys};
 use crate::hypercube;
 use crate::lane::{Real, Uint};
 use crate::tiling::TilingError;
@@ -474,7 +474,7 @@ impl Simplex {
         let steps = corner_steps::<R, D>(&x0);
         let mut value = R::zero();
         let mut grad = [R::zero(); D];
-        let keys = CellKeys::new(self.seed, cell);
+        let keys = AxisKeys::<R::U, D, 2>::consecutive(self.seed, cell);
         // The D + 1 corners written out (`k` a constant in each copy): as a loop (with a
         // `black_box(())` against the loop vectoriser, see `axes!`) LLVM kept it rolled,
         // with `k` converted to float and the step masks recomputed at run time.
@@ -495,7 +495,7 @@ impl Simplex {
             let h = if PER {
                 lattice(self.seed, self.wrap_corner(c))
             } else {
-                keys.lattice(step)
+                keys.lattice_stepped(step)
             };
             let mut dot = R::zero();
             let mut g = [R::zero(); D];
