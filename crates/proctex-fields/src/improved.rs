@@ -85,6 +85,7 @@
 //! node = "noise"
 //! ```
 
+use crate::columns::Columns;
 use crate::fade::Fade;
 use crate::field::{Kernel, KernelVisitor};
 use crate::gradient::GradientKernel;
@@ -375,6 +376,27 @@ impl ImprovedPerlin {
         hashes
     }
 
+    /// [`Self::perm_hashes`] for a vector across a few x cells of a row ([`Columns`]): the
+    /// chain runs on scalars once per column, and each lane takes its column's hashes (as
+    /// float bits, which selects and table reads move unchanged). `None` where the lanes do
+    /// not lie so.
+    #[inline(always)]
+    fn column_hashes<R: Real, const D: usize>(&self, cell: &[[R::U; 2]; D]) -> Option<[R::U; 16]> {
+        if D > 3 {
+            return None;
+        }
+        let columns = Columns::<R, D>::of(cell)?;
+        let picked = columns.pick::<8>(&self.period, |cells| {
+            let h = self.perm_hashes::<u32, D>(&cells);
+            core::array::from_fn(|c| f32::from_bits(h[c]))
+        });
+        let mut hashes = [R::U::splat(0); 16];
+        for (v, h) in hashes.iter_mut().zip(picked) {
+            *v = h.to_bits();
+        }
+        Some(hashes)
+    }
+
     #[inline(always)]
     fn eval_hashed<R: Real, const D: usize, const GRAD: bool>(&self, p: [R; D]) -> (R, [R; D]) {
         self.eval_core::<R, D, GRAD, true, true>(p)
@@ -414,7 +436,8 @@ impl ImprovedPerlin {
         // points), the chain runs once on scalars (`one_hashes`) and is broadcast — the same
         // values without the lane-wise table reads — and in 2D and 3D each corner's gradient
         // is a broadcast table entry, dotted in the table form `((0 + g₀o₀) + g₁o₁) + g₂o₂`
-        // (the bits of `grad_dot`, see there).
+        // (the bits of `grad_dot`, see there). A vector across a few x cells of a row reads
+        // the hashes from per-column tables (`column_hashes`).
         let mut one_cell = false;
         let mut one_hashes = [0u32; 16];
         if !HASHED {
@@ -427,6 +450,8 @@ impl ImprovedPerlin {
                 for (v, h) in hashes.iter_mut().zip(one_hashes).take(1 << D) {
                     *v = R::U::splat(h);
                 }
+            } else if let Some(h) = self.column_hashes::<R, D>(&cell) {
+                hashes = h;
             } else {
                 hashes = self.perm_hashes::<R::U, D>(&cell);
             }

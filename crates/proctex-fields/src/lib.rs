@@ -40,6 +40,7 @@ pub mod dispatch;
 #[macro_use]
 mod macros;
 
+mod columns;
 pub mod distance;
 pub mod fade;
 pub mod field;
@@ -57,7 +58,6 @@ pub mod tiling;
 pub mod value;
 pub mod white;
 
-// Noise family, part 2 (noise-sparse branch).
 pub mod analysis;
 pub mod fourier;
 pub mod gabor;

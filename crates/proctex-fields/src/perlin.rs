@@ -68,6 +68,7 @@
 //! node = "noise"
 //! ```
 
+use crate::columns::Columns;
 use crate::fade::Fade;
 use crate::field::Kernel;
 use crate::gradient::GradientKernel;
@@ -166,6 +167,32 @@ impl Perlin {
         f32::gather(&self.value, h)
     }
 
+    /// The corner entries of a vector across a few x cells of a row ([`Columns`]), each
+    /// corner of each column hashed once on scalars: entry `4c` is corner `c`'s value,
+    /// `4c + 1 + a` its gradient's component `a`. `None` where the lanes do not lie so.
+    #[inline(always)]
+    fn column_entries<R: Real, const D: usize>(&self, cell: &[[R::U; 2]; D]) -> Option<[R; 32]> {
+        if D > 3 {
+            return None;
+        }
+        let columns = Columns::<R, D>::of(cell)?;
+        Some(columns.pick::<32>(&self.period, |cells| {
+            let mut e = [0.0f32; 32];
+            for c in 0..1usize << D {
+                let mut coords = [0u32; D];
+                for a in 0..D {
+                    coords[a] = cells[a][c >> a & 1];
+                }
+                let h = lattice::<u32, D>(self.seed, coords);
+                e[4 * c] = f32::gather(&self.value, h);
+                for a in 0..D {
+                    e[4 * c + 1 + a] = f32::gather(&self.grad[a], h);
+                }
+            }
+            e
+        }))
+    }
+
     #[inline(always)]
     fn eval_d<R: Real, const D: usize, const GRAD: bool>(&self, p: [R; D]) -> (R, [R; D]) {
         let mut cell = [[R::U::splat(0); 2]; D];
@@ -190,6 +217,12 @@ impl Perlin {
         // the same values without the lane-wise hashes and table reads.
         let mut one_cell = R::LANES > 1;
         axes!(a < D, one_cell = one_cell && cell[a][0].is_uniform());
+        // Across a few x cells of a row, each column's entries computed once.
+        let columns = if one_cell {
+            None
+        } else {
+            self.column_entries::<R, D>(&cell)
+        };
         let mut sum = R::zero();
         let mut grad = [R::zero(); D];
         // The key terms, multiplied once per cell ([`AxisKeys`]).
@@ -219,6 +252,9 @@ impl Perlin {
                     let h = lattice::<u32, D>(self.seed, c0);
                     k = R::splat(f32::gather(&self.value, h));
                     axes!(a < D, g[a] = R::splat(f32::gather(&self.grad[a], h)));
+                } else if let Some(e) = &columns {
+                    k = e[4 * corner];
+                    axes!(a < D, g[a] = e[4 * corner + 1 + a]);
                 } else {
                     let h = mix32(keys.corner(corner));
                     k = R::gather(&self.value, h);

@@ -2,12 +2,14 @@
 //! evaluated alone (`eval_point`, a block of one point) the same bits as in a block of
 //! many, for every kernel of this crate. A point alone fills every lane, so it takes the
 //! kernels' one-cell path (the permutation and gradient tables read once and broadcast);
-//! the scattered points of the block take the lane-wise table reads.
+//! the scattered points of the block take the lane-wise table reads, and the rows of a grid
+//! the per-column reads.
 
 use proctex_fields::dispatch::Level;
 use proctex_fields::distance::{AxisDistance, PlaneDistance};
 use proctex_fields::fade::Fade;
 use proctex_fields::fractal::{Fractal, FractalParams};
+use proctex_fields::gradient::GradientKernel;
 use proctex_fields::hash::SplitMix;
 use proctex_fields::improved::{ImprovedPerlin, REFERENCE_PERMUTATION};
 use proctex_fields::pattern::{Checker, StripeProfile, Stripes};
@@ -47,7 +49,14 @@ fn check<K: Kernel>(name: &str, k: &K) {
                 .collect()
         })
         .collect();
-    let p = Points::new(&cols[0], &cols[1], &cols[2], &cols[3]);
+    same_bits_everywhere(name, k, [&cols[0], &cols[1], &cols[2], &cols[3]]);
+}
+
+/// Each point alone (`eval_point`) and every level's block give the bits of the portable
+/// level's block over the points `cols`; returns those.
+fn same_bits_everywhere<K: Kernel>(name: &str, k: &K, cols: [&[f32]; 4]) -> Vec<f32> {
+    let n = cols[0].len();
+    let p = Points::new(cols[0], cols[1], cols[2], cols[3]);
     let mut reference = vec![0.0; n];
     run_kernel_at(Level::Portable, k, p, &mut reference);
     for i in 0..n {
@@ -67,6 +76,7 @@ fn check<K: Kernel>(name: &str, k: &K) {
             .all(|(a, b)| a.to_bits() == b.to_bits());
         assert!(same, "{name}: level {level:?} differs from portable");
     }
+    reference
 }
 
 #[test]
@@ -209,4 +219,80 @@ fn improved_reference_matches_table_form_bit_for_bit() {
             );
         }
     }
+}
+
+/// Rows of a grid: the lanes of a vector share their y, z and t cells and spread over a few
+/// x cells (the table-driven forms read such vectors' entries per column), from a fraction
+/// of a cell per vector to more than sixteen cells (the lane-wise reads again), crossing
+/// zero and the period. Every level's block, the gradient block, and each point alone (a
+/// vector of one cell) give the same bits.
+fn check_rows<K: GradientKernel>(name: &str, k: &K) {
+    let n = 203;
+    for step in [0.01f32, 0.13, 0.3, 0.51, 0.97, 1.0, 1.7] {
+        for (row, x0) in [(-0.4f32, -3.3f32), (7.25, 0.0), (-2.0, 101.6)] {
+            let xs: Vec<f32> = (0..n).map(|i| x0 + i as f32 * step).collect();
+            let ys = vec![row; n];
+            let zs = vec![row * 0.5 + 0.3; n];
+            let ts = vec![1.6f32; n];
+            let name = format!("{name} step {step}");
+            let reference = same_bits_everywhere(&name, k, [&xs, &ys, &zs, &ts]);
+            let p = Points::new(&xs, &ys, &zs, &ts);
+            let mut val = vec![0.0; n];
+            let mut g: [Vec<f32>; 4] = core::array::from_fn(|_| vec![0.0; n]);
+            let [g0, g1, g2, g3] = &mut g;
+            k.eval_grad_block(
+                p,
+                &mut val,
+                [&mut g0[..], &mut g1[..], &mut g2[..], &mut g3[..]],
+            );
+            for i in 0..n {
+                let (v, gi) = k.eval_grad([xs[i], ys[i], zs[i], ts[i]]);
+                assert_eq!(
+                    v.to_bits(),
+                    reference[i].to_bits(),
+                    "{name}: gradient value"
+                );
+                for a in 0..4 {
+                    assert_eq!(
+                        gi[a].to_bits(),
+                        g[a][i].to_bits(),
+                        "{name}: gradient {a} at {i}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn grid_rows_across_cells_agree_bit_for_bit() {
+    for dims in 1..=4 {
+        let name = |s: &str| format!("{s} {dims}D");
+        check_rows(&name("improved seeded"), &ImprovedPerlin::new(5, dims));
+        check_rows(
+            &name("improved reference"),
+            &ImprovedPerlin::reference(dims),
+        );
+        check_rows(
+            &name("improved periodic"),
+            &ImprovedPerlin::new(9, dims)
+                .with_frequency(1.5)
+                .with_period([5, 3, 4, 2]),
+        );
+        check_rows(&name("perlin"), &Perlin::new(4, dims));
+        check_rows(
+            &name("perlin periodic"),
+            &Perlin::new(4, dims)
+                .with_frequency(2.5)
+                .with_period([7, 3, 4, 2]),
+        );
+    }
+    check_rows(
+        "fbm improved seeded",
+        &Fractal::new(ImprovedPerlin::new(3, 2), FractalParams::fbm(6)),
+    );
+    check_rows(
+        "fbm perlin",
+        &Fractal::new(Perlin::new(3, 3), FractalParams::fbm(5)),
+    );
 }
