@@ -436,8 +436,8 @@ impl ImprovedPerlin {
         // points), the chain runs once on scalars (`one_hashes`) and is broadcast — the same
         // values without the lane-wise table reads — and in 2D and 3D each corner's gradient
         // is a broadcast table entry, dotted in the table form `((0 + g₀o₀) + g₁o₁) + g₂o₂`
-        // (the bits of `grad_dot`, see there). A vector across a few x cells of a row reads
-        // the hashes from per-column tables (`column_hashes`).
+        // (the bits of `grad_dot`, see there). A vector across a few x cells of a row takes
+        // its hashes column by column (`column_hashes`).
         let mut one_cell = false;
         let mut one_hashes = [0u32; 16];
         if !HASHED {
