@@ -227,7 +227,9 @@ impl Perlin {
         let mut grad = [R::zero(); D];
         // The key terms, multiplied once per cell ([`AxisKeys`]).
         let keys = AxisKeys::<R::U, D, 2>::new(self.seed, &cell);
-        // Up to 3D the corners written out, as in improved Perlin.
+        // Up to 3D the corners written out, as in improved Perlin — except 3D at 16 lanes:
+        // there the written-out corners (32 lane-wise table reads of 16 scalar loads each)
+        // ran 2.6× slower than the loop on scattered points (AVX-512 EPYC).
         macro_rules! corner {
             ($corner:expr) => {{
                 let corner: usize = $corner;
@@ -276,7 +278,7 @@ impl Perlin {
                 }
             }};
         }
-        if D <= 3 {
+        if D <= 2 || (D == 3 && R::LANES < 16) {
             written_out!(c < (1 << D), [0 1 2 3 4 5 6 7], corner!(c));
         } else {
             for c in 0..(1usize << D) {
