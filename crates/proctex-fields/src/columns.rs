@@ -33,10 +33,11 @@ pub(crate) struct Columns<R: Real, const D: usize> {
 
 impl<R: Real, const D: usize> Columns<R, D> {
     /// The columns of the cells `cell` (`[lower, upper]` per axis, lanes wrapped by the
-    /// period), or `None` where the lanes do not lie so (or there is one lane).
+    /// period), or `None` where the lanes do not lie so, there is one lane, or more than
+    /// three axes (a cell of up to eight corners, what the callers' entries hold).
     #[inline(always)]
     pub(crate) fn of(cell: &[[R::U; 2]; D]) -> Option<Self> {
-        if R::LANES == 1 {
+        if R::LANES == 1 || D > 3 {
             return None;
         }
         let mut rest = [[0u32; 2]; D];

@@ -382,9 +382,6 @@ impl ImprovedPerlin {
     /// not lie so.
     #[inline(always)]
     fn column_hashes<R: Real, const D: usize>(&self, cell: &[[R::U; 2]; D]) -> Option<[R::U; 16]> {
-        if D > 3 {
-            return None;
-        }
         let columns = Columns::<R, D>::of(cell)?;
         let picked = columns.pick::<8>(&self.period, |cells| {
             let h = self.perm_hashes::<u32, D>(&cells);

@@ -172,9 +172,6 @@ impl Perlin {
     /// `4c + 1 + a` its gradient's component `a`. `None` where the lanes do not lie so.
     #[inline(always)]
     fn column_entries<R: Real, const D: usize>(&self, cell: &[[R::U; 2]; D]) -> Option<[R; 32]> {
-        if D > 3 {
-            return None;
-        }
         let columns = Columns::<R, D>::of(cell)?;
         Some(columns.pick::<32>(&self.period, |cells| {
             let mut e = [0.0f32; 32];
